@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(fisherkit VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: the benchmarks and the study are meaningless in Debug.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(FISHERKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FISHERKIT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FISHERKIT_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+set(FISHERKIT_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "The shared/ folder with the golden reference data (tests read it in place)")
+
+# Directory-scoped so they apply to our code only, never to what the installed package exports.
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(FISHERKIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CHOLMOD REQUIRED)
+
+# Dependencies flow one way: solvers <- fisher <- agent (with envs) <- bench, analysis.
+foreach(dir solvers fisher envs agent bench analysis)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+if(FISHERKIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# The installed CMake package: find_package(fisherkit) gives fisherkit::solvers.
+install(EXPORT fisherkitTargets NAMESPACE fisherkit::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fisherkit)
+configure_package_config_file(cmake/fisherkitConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/fisherkitConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fisherkit)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fisherkitConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fisherkitConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/fisherkitConfigVersion.cmake
+              cmake/FindCHOLMOD.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fisherkit)

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages fisherkit builds, tests and plots with.
+# Idempotent; run as root (or through sudo). Each package and why it is here: README "Dependencies".
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev          # dense/sparse linear algebra everywhere
+  libsuitesparse-dev     # CHOLMOD sparse Cholesky
+  libopenblas-dev        # BLAS/LAPACK behind CHOLMOD
+  libgtest-dev libgmock-dev  # unit tests
+  libbenchmark-dev       # Google Benchmark suites
+  libhdf5-dev            # the Fisher log
+  libbox2d-dev           # LunarLander physics (Box2D 2.4.1)
+  libcli11-dev           # command-line parsing
+  nlohmann-json3-dev     # JSON summaries and configs
+  gnuplot-nox            # figures (PNG, SVG)
+  python3 python3-numpy python3-h5py  # tests that read our files the way a Python user would
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,16 @@
+# fisherkit::solvers — header-first Krylov, dense, CHOLMOD and low-rank solvers.
+# Only Eigen (and SuiteSparse CHOLMOD) below this line.
+file(GLOB FISHERKIT_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(fisherkit_solvers STATIC ${FISHERKIT_SOLVERS_SOURCES})
+add_library(fisherkit::solvers ALIAS fisherkit_solvers)
+set_target_properties(fisherkit_solvers PROPERTIES EXPORT_NAME solvers POSITION_INDEPENDENT_CODE ON)
+target_include_directories(fisherkit_solvers PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(fisherkit_solvers PUBLIC cxx_std_20)
+target_link_libraries(fisherkit_solvers PUBLIC Eigen3::Eigen CHOLMOD::CHOLMOD)
+
+install(TARGETS fisherkit_solvers EXPORT fisherkitTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
