@@ -1,0 +1,7 @@
+# One test executable per file: test_<name>.cpp -> tests/solvers_<name>.
+file(GLOB FISHERKIT_SOLVERS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${FISHERKIT_SOLVERS_TESTS})
+  get_filename_component(stem ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" stem ${stem})
+  fisherkit_add_test(NAME solvers_${stem} SOURCES ${src} LIBS fisherkit::solvers)
+endforeach()
