@@ -1,5 +1,5 @@
 # Google Benchmark suites: bench/<area>/*.cpp -> bench_<area> (bench_solvers, bench_fisher,
-# bench_envs), plus the fisherkit::bench library and bench_inversion (bench/library.cmake).
+# bench_envs; each area has its own main.cpp), plus the fisherkit::bench library and bench_inversion (bench/library.cmake).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/library.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/library.cmake)
 endif()
@@ -10,7 +10,7 @@ if(FISHERKIT_BUILD_BENCHMARKS)
     file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
     if(srcs AND TARGET fisherkit::${area})
       add_executable(bench_${area} ${srcs})
-      target_link_libraries(bench_${area} PRIVATE fisherkit::${area} benchmark::benchmark_main)
+      target_link_libraries(bench_${area} PRIVATE fisherkit::${area} benchmark::benchmark)  # each suite has its own main.cpp (custom context)
     endif()
   endforeach()
 endif()
