@@ -49,6 +49,11 @@ class Env {
   /// A continuous action (clipped to the bounds, as Gym does). Throws std::logic_error on a
   /// discrete environment.
   virtual StepResult step(const std::vector<double>& action) = 0;
+  /// step() writing into `out` and reusing its observation buffer, so a training loop that keeps
+  /// one StepResult allocates nothing per step. Same checks and exceptions as step(). The
+  /// defaults forward to step(); environments with a cheap step override them.
+  virtual void step_into(int action, StepResult& out) { out = step(action); }
+  virtual void step_into(const std::vector<double>& action, StepResult& out) { out = step(action); }
 
   /// The observation before the float32 cast (Gym computes it in float64).
   virtual std::vector<double> observation64() const = 0;
