@@ -13,8 +13,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "env_checks.hpp"
+
 namespace fisherkit::envs {
 namespace {
+
+constexpr int kMaxEpisodeSteps = 1000;
 
 constexpr double kScale = kLunarScale;
 constexpr double kFps = kLunarFps;
@@ -36,7 +40,9 @@ constexpr std::uint16_t kGroundCategory = 0x0001;
 constexpr std::uint16_t kLanderCategory = 0x0010;
 constexpr std::uint16_t kLegCategory = 0x0020;
 
-b2Vec2 vec(double x, double y) { return b2Vec2(static_cast<float>(x), static_cast<float>(y)); }
+b2Vec2 vec(double x, double y) {
+  return b2Vec2(static_cast<float>(x), static_cast<float>(y));
+}
 
 LunarBodyState body_state(const b2Body& body) {
   LunarBodyState s;
@@ -49,7 +55,8 @@ LunarBodyState body_state(const b2Body& body) {
   s.angle = body.GetAngle();
   s.angular_velocity = body.GetAngularVelocity();
   s.mass = body.GetMass();
-  s.inertia = body.GetInertia() - body.GetMass() * b2Dot(body.GetLocalCenter(), body.GetLocalCenter());
+  s.inertia =
+      body.GetInertia() - body.GetMass() * b2Dot(body.GetLocalCenter(), body.GetLocalCenter());
   return s;
 }
 
@@ -91,8 +98,8 @@ struct LunarLander::Impl final : b2ContactListener {
   long wind_idx = 0, torque_idx = 0;
   int world_steps = 0;
   int elapsed = 0;
-  bool started = false;
-  bool done = false;
+  bool started = false;  // reset() has been called at least once
+  bool running = false;  // the current episode has neither terminated nor been truncated
 
   explicit Impl(LunarLanderOptions o) : options(o) {}
   Impl(const Impl&) = delete;
@@ -315,27 +322,30 @@ struct LunarLander::Impl final : b2ContactListener {
 
   std::vector<float> obs32() const { return {obs.begin(), obs.end()}; }
 
-  void require_running(const char* what) const {
+  [[noreturn]] void throw_not_running(const std::string& id) const {
     if (!started) {
-      throw std::logic_error(std::string("LunarLander::") + what + ": call reset() first");
+      throw std::logic_error(id + ": step() called before reset(); call reset() first");
     }
-    if (done) {
-      throw std::logic_error(std::string("LunarLander::") + what +
-                             ": the episode has terminated; call reset() before stepping again");
-    }
+    detail::throw_not_running(id, elapsed);
   }
 
-  StepResult finish(const LunarOutcome& outcome) {
+  // Episode bookkeeping after advance(): Gym's TimeLimit truncates on the 1000th step.
+  void finish(const LunarOutcome& outcome, StepResult& out) {
     ++elapsed;
-    done = outcome.terminated;
-    return StepResult{obs32(), outcome.reward, outcome.terminated, false};
+    out.reward = outcome.reward;
+    out.terminated = outcome.terminated;
+    out.truncated = elapsed >= kMaxEpisodeSteps;
+    running = !(out.terminated || out.truncated);
+    out.obs.resize(obs.size());
+    for (std::size_t i = 0; i < obs.size(); ++i) out.obs[i] = static_cast<float>(obs[i]);
   }
 };
 
 LunarLander::LunarLander(LunarLanderOptions options) {
   if (!(options.gravity > -12.0 && options.gravity < 0.0)) {
-    throw std::invalid_argument("LunarLanderOptions::gravity must lie strictly inside (-12, 0), got " +
-                                std::to_string(options.gravity));
+    throw std::invalid_argument(
+        "LunarLanderOptions::gravity must lie strictly inside (-12, 0), got " +
+        std::to_string(options.gravity));
   }
   if (!std::isfinite(options.wind_power)) {
     throw std::invalid_argument("LunarLanderOptions::wind_power must be finite");
@@ -354,7 +364,9 @@ std::string LunarLander::id() const {
   return impl_->options.continuous ? "LunarLanderContinuous-v2" : "LunarLander-v2";
 }
 
-int LunarLander::num_actions() const { return impl_->options.continuous ? 0 : 4; }
+int LunarLander::num_actions() const {
+  return impl_->options.continuous ? 0 : 4;
+}
 
 std::optional<BoxBounds> LunarLander::action_bounds() const {
   if (!impl_->options.continuous) return std::nullopt;
@@ -366,7 +378,7 @@ std::vector<float> LunarLander::reset(std::optional<std::uint64_t> seed) {
   if (seed) m.engine.seed(*seed);
   m.build_world();
   m.started = true;
-  m.done = false;
+  m.running = true;
   m.elapsed = 0;
   // Gym returns step(0)[0] (step([0, 0]) when continuous): one physics step, engines off, that
   // applies the initial push, consumes a dispersion draw and sets the shaping baseline. Its
@@ -375,39 +387,32 @@ std::vector<float> LunarLander::reset(std::optional<std::uint64_t> seed) {
   return m.obs32();
 }
 
-StepResult LunarLander::step(int action) {
+void LunarLander::step_into(int action, StepResult& out) {
   Impl& m = *impl_;
   if (m.options.continuous) {
-    throw std::logic_error(
-        "LunarLander::step(int): LunarLanderContinuous-v2 takes a continuous action "
-        "(main, lateral)");
+    throw std::logic_error(id() +
+                           ": has continuous actions (main, lateral); call step(vector<double>), "
+                           "not step(int)");
   }
-  if (action < 0 || action > 3) {
-    throw std::invalid_argument("LunarLander::step: invalid action " + std::to_string(action) +
-                                " (expected 0 no-op, 1 left, 2 main, 3 right)");
-  }
-  m.require_running("step");
+  if (action < 0 || action > 3) detail::throw_invalid_action(id(), action, 4);
+  if (!m.running) m.throw_not_running(id());
   const double m_power = action == 2 ? 1.0 : 0.0;
   const double s_power = (action == 1 || action == 3) ? 1.0 : 0.0;
   const double direction = action - 2;  // 1 -> -1 (left engine), 3 -> +1 (right engine)
-  return m.finish(m.advance(m_power, s_power, direction));
+  m.finish(m.advance(m_power, s_power, direction), out);
 }
 
-StepResult LunarLander::step(const std::vector<double>& action) {
+void LunarLander::step_into(const std::vector<double>& action, StepResult& out) {
   Impl& m = *impl_;
-  if (!m.options.continuous) {
-    throw std::logic_error(
-        "LunarLander::step(vector): LunarLander-v2 takes a discrete action in {0, 1, 2, 3}");
-  }
+  if (!m.options.continuous) detail::throw_continuous_on_discrete(id());
   if (action.size() != 2) {
-    throw std::invalid_argument("LunarLander::step: the action has " +
-                                std::to_string(action.size()) +
+    throw std::invalid_argument(id() + ": the action has " + std::to_string(action.size()) +
                                 " components, expected 2 (main, lateral)");
   }
   if (!std::isfinite(action[0]) || !std::isfinite(action[1])) {
-    throw std::invalid_argument("LunarLander::step: the action contains a non-finite value");
+    throw std::invalid_argument(id() + ": the action contains a non-finite value");
   }
-  m.require_running("step");
+  if (!m.running) m.throw_not_running(id());
   // gym 0.26: np.clip(action, -1, +1).astype(np.float32).
   const double main = static_cast<float>(std::clamp(action[0], -1.0, 1.0));
   const double lateral = static_cast<float>(std::clamp(action[1], -1.0, 1.0));
@@ -418,7 +423,19 @@ StepResult LunarLander::step(const std::vector<double>& action) {
     direction = lateral > 0 ? 1.0 : -1.0;
     s_power = std::clamp(std::abs(lateral), 0.5, 1.0);
   }
-  return m.finish(m.advance(m_power, s_power, direction));
+  m.finish(m.advance(m_power, s_power, direction), out);
+}
+
+StepResult LunarLander::step(int action) {
+  StepResult out;
+  step_into(action, out);
+  return out;
+}
+
+StepResult LunarLander::step(const std::vector<double>& action) {
+  StepResult out;
+  step_into(action, out);
+  return out;
 }
 
 std::vector<double> LunarLander::observation64() const {
@@ -439,11 +456,17 @@ void LunarLander::set_state(const std::vector<double>&) {
       "cannot be set from a state vector)");
 }
 
-int LunarLander::elapsed_steps() const { return impl_->elapsed; }
+int LunarLander::elapsed_steps() const {
+  return impl_->elapsed;
+}
 
-const LunarLanderOptions& LunarLander::options() const { return impl_->options; }
+const LunarLanderOptions& LunarLander::options() const {
+  return impl_->options;
+}
 
-bool LunarLander::terminated() const { return impl_->done; }
+bool LunarLander::running() const {
+  return impl_->running;
+}
 
 LunarLanderInfo LunarLander::info() const {
   const Impl& m = *impl_;

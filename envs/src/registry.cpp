@@ -10,6 +10,7 @@
 #include "fisherkit/envs/acrobot.hpp"
 #include "fisherkit/envs/cartpole.hpp"
 #include "fisherkit/envs/env.hpp"
+#include "fisherkit/envs/lunar_lander.hpp"
 
 namespace fisherkit::envs {
 namespace {
@@ -24,10 +25,17 @@ std::unique_ptr<Env> create() {
   return std::make_unique<E>(Args...);
 }
 
+template <bool Continuous>
+std::unique_ptr<Env> create_lunar_lander() {
+  return std::make_unique<LunarLander>(LunarLanderOptions{.continuous = Continuous});
+}
+
 constexpr std::array kRegistry = {
     Registration{"CartPole-v0", &create<CartPole, CartPole::Version::v0>},
     Registration{"CartPole-v1", &create<CartPole, CartPole::Version::v1>},
     Registration{"Acrobot-v1", &create<Acrobot>},
+    Registration{"LunarLander-v2", &create_lunar_lander<false>},
+    Registration{"LunarLanderContinuous-v2", &create_lunar_lander<true>},
 };
 
 }  // namespace

@@ -76,13 +76,13 @@ LunarOutcome lunar_outcome(double shaped_reward, bool game_over, double s0, bool
 
 /// One rigid body as Box2D holds it (float32 values widened to double).
 struct LunarBodyState {
-  double x = 0, y = 0;            ///< body origin, m
+  double x = 0, y = 0;                ///< body origin, m
   double center_x = 0, center_y = 0;  ///< centre of mass, m
-  double vx = 0, vy = 0;          ///< centre-of-mass velocity, m/s
-  double angle = 0;               ///< rad, not wrapped
-  double angular_velocity = 0;    ///< rad/s
-  double mass = 0;                ///< kg
-  double inertia = 0;             ///< rotational inertia about the centre of mass, kg·m²
+  double vx = 0, vy = 0;              ///< centre-of-mass velocity, m/s
+  double angle = 0;                   ///< rad, not wrapped
+  double angular_velocity = 0;        ///< rad/s
+  double mass = 0;                    ///< kg
+  double inertia = 0;                 ///< rotational inertia about the centre of mass, kg·m²
 };
 
 /// A leg's revolute joint (bodyA = lander, bodyB = leg), read back from Box2D.
@@ -144,8 +144,8 @@ class LunarLander final : public Env {
   int num_actions() const override;
   /// [-1, 1]² for the continuous version: (main throttle, lateral); nullopt for the discrete one.
   std::optional<BoxBounds> action_bounds() const override;
-  /// 1000: the limit of Gym's registration. The environment itself never truncates (as in Gym,
-  /// the TimeLimit wrapper does); truncated is always false here.
+  /// 1000, as registered in Gym; truncated is set on the 1000th step after reset (the reset's own
+  /// physics step not counted), like Gym's TimeLimit.
   int max_episode_steps() const override { return 1000; }
   double reward_threshold() const override { return 200.0; }
 
@@ -154,14 +154,17 @@ class LunarLander final : public Env {
   /// environment's engine starts from seed 0.
   std::vector<float> reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   /// Discrete action in {0, 1, 2, 3}; std::invalid_argument otherwise, std::logic_error on the
-  /// continuous version, before the first reset, or after the episode terminated.
+  /// continuous version, before the first reset, or after the episode ended (terminated or
+  /// truncated).
   StepResult step(int action) override;
+  void step_into(int action, StepResult& out) override;
   /// Continuous action (main, lateral), clipped to [-1, 1] and cast to float32 as gym 0.26 does:
   /// the main engine fires for main > 0 at power (main + 1)/2, the side engines for
   /// |lateral| > 0.5 at power |lateral| in the direction of its sign. std::invalid_argument for a
   /// size other than 2 or a non-finite value; std::logic_error on the discrete version, before the
-  /// first reset, or after the episode terminated.
+  /// first reset, or after the episode ended.
   StepResult step(const std::vector<double>& action) override;
+  void step_into(const std::vector<double>& action, StepResult& out) override;
 
   std::vector<double> observation64() const override;
   /// The lander body's x, y (origin, m), vx, vy (m/s), angle (rad), angular velocity (rad/s).
@@ -173,8 +176,8 @@ class LunarLander final : public Env {
   const LunarLanderOptions& options() const;
   /// Introspection of the current world; std::logic_error before the first reset.
   LunarLanderInfo info() const;
-  /// True once the episode has terminated (crash, out of bounds, or at rest).
-  bool terminated() const;
+  /// True between a reset and the end of its episode (termination or truncation).
+  bool running() const;
 
  private:
   struct Impl;
