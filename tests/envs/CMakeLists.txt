@@ -5,3 +5,8 @@ foreach(src ${FISHERKIT_SOLVERS_TESTS})
   string(REGEX REPLACE "^test_" "" stem ${stem})
   fisherkit_add_test(NAME envs_${stem} SOURCES ${src} LIBS fisherkit::envs)
 endforeach()
+
+# test_env_rollout runs the built command line tool.
+if(TARGET envs_env_rollout AND TARGET env_rollout)
+  add_dependencies(envs_env_rollout env_rollout)
+endif()
