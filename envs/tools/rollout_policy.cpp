@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "fisherkit/envs/lunar_lander_heuristic.hpp"
+
 namespace fisherkit::envs::tools {
 namespace {
 
@@ -17,10 +19,25 @@ struct HeuristicEntry {
   Heuristic controller;
 };
 
+Action lunar_lander_discrete(const std::vector<float>& obs) {
+  Action a;
+  a.discrete = lunar_heuristic_discrete(obs);
+  return a;
+}
+
+Action lunar_lander_continuous(const std::vector<float>& obs) {
+  Action a;
+  a.continuous = lunar_heuristic_continuous(obs);
+  return a;
+}
+
 // The environments that have a heuristic controller (none of the classic-control ones);
 // adding one is one {"<gym id>", &controller} line in this table.
 const std::vector<HeuristicEntry>& heuristics() {
-  static const std::vector<HeuristicEntry> table = {};
+  static const std::vector<HeuristicEntry> table = {
+      {"LunarLander-v2", &lunar_lander_discrete},
+      {"LunarLanderContinuous-v2", &lunar_lander_continuous},
+  };
   return table;
 }
 
