@@ -26,7 +26,8 @@ constexpr const char* kStateLayout = "x, x_dot, theta, theta_dot";
 
 }  // namespace
 
-CartPole::CartPole(Version version) : version_(version) {}
+CartPole::CartPole(Version version)
+    : version_(version), limit_(version == Version::v0 ? 200 : 500) {}
 
 std::string CartPole::id() const {
   return version_ == Version::v0 ? "CartPole-v0" : "CartPole-v1";
@@ -82,7 +83,7 @@ void CartPole::step_into(int action, StepResult& out) {
   // Gym pays 1.0 on every step, the terminating one included.
   out.reward = 1.0;
   ++elapsed_;
-  out.truncated = elapsed_ >= max_episode_steps();
+  out.truncated = elapsed_ >= limit_;
   running_ = !(out.terminated || out.truncated);
   out.obs.resize(4);
   for (int i = 0; i < 4; ++i) out.obs[i] = static_cast<float>(state_[i]);

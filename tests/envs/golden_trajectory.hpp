@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -121,6 +122,10 @@ inline std::vector<GoldenCase> load_manifest(const std::string& env) {
     cases.push_back(c);
   }
   return cases;
+}
+
+inline void PrintTo(const GoldenCase& c, std::ostream* os) {
+  *os << c.name;
 }
 
 /// One trajectory row (the state after `step` calls to step()).

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -29,8 +30,13 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+/// A temporary file name of this process alone (CTest runs the tests in parallel).
+std::string temp_path(const std::string& stem) {
+  return ::testing::TempDir() + "fisherkit_" + stem + "_" + std::to_string(getpid()) + ".txt";
+}
+
 ProcessResult run_rollout(const std::vector<std::string>& args) {
-  const std::string err_path = ::testing::TempDir() + "env_rollout_stderr.txt";
+  const std::string err_path = temp_path("env_rollout_stderr");
   std::string cmd = shell_quote(std::string(FISHERKIT_BIN_DIR) + "/env_rollout");
   for (const auto& a : args) cmd += " " + shell_quote(a);
   cmd += " 2>" + shell_quote(err_path);
@@ -43,6 +49,7 @@ ProcessResult run_rollout(const std::vector<std::string>& args) {
   const int status = pclose(pipe);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.err = testing::read_file_bytes(err_path);
+  std::remove(err_path.c_str());
   return run;
 }
 
@@ -95,7 +102,7 @@ TEST_P(EnvRolloutGolden, ReadsTheSameActionsFromAFile) {
   const GoldenCase& c = GetParam();
   std::string text = action_list(c);
   for (char& ch : text) ch = ch == ',' ? '\n' : ch;  // one action per line
-  const std::string path = ::testing::TempDir() + "env_rollout_actions.txt";
+  const std::string path = temp_path("env_rollout_actions");
   std::ofstream(path) << text << "\n";
   const ProcessResult run =
       run_rollout({"--env", c.gym_id(), "--state", state_arg(c), "--actions-file", path});
@@ -192,6 +199,10 @@ struct BadCall {
   std::vector<std::string> args;
   std::string message;  // a piece of the expected stderr
 };
+
+void PrintTo(const BadCall& c, std::ostream* os) {
+  *os << c.name;
+}
 
 class EnvRolloutBadArguments : public ::testing::TestWithParam<BadCall> {};
 

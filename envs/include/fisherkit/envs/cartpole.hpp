@@ -50,6 +50,7 @@ class CartPole final : public Env {
   void require_running(int action) const;
 
   Version version_;
+  int limit_;  // max_episode_steps(), kept at hand for the hot path
   std::mt19937_64 engine_;
   State state_{};
   int elapsed_ = 0;
