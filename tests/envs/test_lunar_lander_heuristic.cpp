@@ -88,11 +88,12 @@ EpisodeSummary heuristic_episodes(bool continuous, std::uint64_t first_seed, int
 }
 
 // Bounds: over seeds 0..499 the continuous heuristic averages 281 (Gym: about 283) and its mean
-// over any 20 consecutive seeds stays within 249..310; the discrete one averages 227 (it crashes
-// about one episode in ten: with the main engine given priority it sometimes thrusts while
-// tilted and flies off sideways) with 20-seed means from 122 upwards. Seeds 0..19 give 281 and
+// over any 20 consecutive seeds stays within 249..310; the discrete one averages 227 (about one
+// episode in ten ends at -100, half on the hull, half off the screen: the main engine has
+// priority, so it sometimes thrusts while tilted) with 20-seed means from 122 upwards. Seeds
+// 0..19 give 281 and
 // 254. The bounds sit well below every 20-seed window, yet far above what a wrong sign, a missing
-// engine or a broken reward would give (the no-op policy scores about -100 to -300).
+// engine or a broken reward would give (the no-op policy averages -153 over seeds 0..99).
 TEST(LunarHeuristic, ContinuousLandsAlmostEveryEpisodeWithAMeanAbove240) {
   const EpisodeSummary s = heuristic_episodes(true, 0, 20);
   EXPECT_GT(s.mean_return, 240.0);
