@@ -1,0 +1,127 @@
+// The Fisher operator: matrix-free F v against the explicit F, the explicit J against JVPs, the
+// layer-wise Gram against J Jᵀ, and the LowRankFactor adapter.
+
+#include "fisherkit/fisher/fisher_operator.hpp"
+
+#include "network_cases.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fisherkit::fisher {
+namespace {
+
+using testing::NetworkCase;
+using testing::random_matrix;
+using testing::random_params;
+using testing::random_vector;
+using testing::relative_error;
+
+class FisherOperatorTest : public ::testing::TestWithParam<NetworkCase> {
+ protected:
+  void SetUp() override {
+    net_ = std::make_unique<Mlp>(MlpSpec{GetParam().layers, GetParam().activation});
+    std::mt19937_64 rng(99);
+    theta_ = random_params(*net_, rng);
+    states_ = random_matrix(6, net_->inputs(), rng);
+    v_ = random_vector(net_->num_params(), rng);
+  }
+  std::unique_ptr<Mlp> net_;
+  Vector theta_, v_;
+  Matrix states_;
+};
+
+TEST_P(FisherOperatorTest, JacobianRowsAreSampleMajorThenOutput) {
+  const FisherOperator f(*net_, theta_, states_);
+  const Matrix j = f.jacobian();
+  ASSERT_EQ(j.rows(), states_.rows() * net_->outputs());
+  ASSERT_EQ(j.cols(), net_->num_params());
+  MlpWorkspace ws;
+  net_->forward(theta_, states_, ws);
+  Matrix jv;
+  net_->jvp(theta_, v_, ws, jv);
+  const Vector jv_flat = j * v_;
+  for (Eigen::Index i = 0; i < states_.rows(); ++i)
+    for (Eigen::Index a = 0; a < net_->outputs(); ++a)
+      EXPECT_NEAR(jv_flat[i * net_->outputs() + a], jv(i, a), 1e-12 * (1 + jv.norm()));
+}
+
+TEST_P(FisherOperatorTest, MatrixFreeProductEqualsExplicitFisher) {
+  for (double beta : {1.0, 0.7}) {
+    const FisherOperator f(*net_, theta_, states_, beta);
+    const Matrix explicit_f = f.explicit_matrix();
+    Vector y(f.size());
+    f.apply(v_, y);
+    EXPECT_LE(relative_error(y, explicit_f * v_), 1e-12) << "beta " << beta;
+    const Matrix j = f.jacobian();
+    const Matrix by_definition = beta * beta / states_.rows() * j.transpose() * j;
+    EXPECT_LE(relative_error(explicit_f, by_definition), 1e-12);
+  }
+}
+
+TEST_P(FisherOperatorTest, LayerwiseGramEqualsJacobianGram) {
+  const FisherOperator f(*net_, theta_, states_);
+  const Matrix j = f.jacobian();
+  Matrix g;
+  f.gram(g);
+  const Matrix expected = j * j.transpose();
+  EXPECT_LE(relative_error(g, expected), 1e-12);
+  EXPECT_EQ(g, g.transpose());
+}
+
+TEST_P(FisherOperatorTest, FactorIsJacobianWithoutFormingIt) {
+  const FisherOperator f(*net_, theta_, states_, 1.5);
+  const FisherFactor factor = f.factor();
+  const Matrix j = f.jacobian();
+  ASSERT_EQ(factor.rows(), j.rows());
+  ASSERT_EQ(factor.cols(), j.cols());
+  EXPECT_DOUBLE_EQ(factor.scale(), 1.5 * 1.5 / states_.rows());
+  Vector u(factor.rows());
+  factor.multiply(v_, u);
+  EXPECT_LE(relative_error(u, j * v_), 1e-12);
+  std::mt19937_64 rng(5);
+  const Vector w = random_vector(factor.rows(), rng);
+  Vector jtw(factor.cols());
+  factor.multiply_transpose(w, jtw);
+  EXPECT_LE(relative_error(jtw, j.transpose() * w), 1e-12);
+  Matrix g;
+  factor.gram(g);
+  EXPECT_LE(relative_error(g, j * j.transpose()), 1e-12);
+  // s Jᵀ(J v) through the factor is F v.
+  Vector fv(f.size());
+  f.apply(v_, fv);
+  factor.multiply_transpose(u, jtw);
+  EXPECT_LE(relative_error(factor.scale() * jtw, fv), 1e-12);
+}
+
+TEST_P(FisherOperatorTest, RefreshFollowsThetaChangedInPlace) {
+  Vector theta = theta_;
+  FisherOperator f(*net_, theta, states_);
+  theta *= 1.3;
+  f.refresh();
+  const FisherOperator fresh(*net_, theta, states_);
+  Vector a(f.size()), b(f.size());
+  f.apply(v_, a);
+  fresh.apply(v_, b);
+  EXPECT_EQ(a, b);
+}
+
+INSTANTIATE_TEST_SUITE_P(Networks, FisherOperatorTest,
+                         ::testing::ValuesIn(testing::network_cases()),
+                         [](const auto& info) { return testing::case_name(info.param); });
+
+TEST(FisherOperatorErrors, RejectsBadBetaAndSizes) {
+  const Mlp net({{2, 3, 2}, Activation::tanh});
+  const Vector theta = Vector::Zero(net.num_params());
+  const Matrix s = Matrix::Ones(4, 2);
+  EXPECT_THROW(FisherOperator(net, theta, s, 0.0), std::invalid_argument);
+  const Matrix wrong = Matrix::Ones(4, 3);
+  EXPECT_THROW(FisherOperator(net, theta, wrong), std::invalid_argument);
+  const FisherOperator f(net, theta, s);
+  Vector y(3);
+  EXPECT_THROW(f.apply(theta, y), std::invalid_argument);
+  Vector u(5);
+  EXPECT_THROW(f.jacobian_times(theta, u), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fisherkit::fisher
