@@ -32,9 +32,12 @@ constexpr solvers::Status kAllStatuses[] = {solvers::Status::zero_rhs,
                                             solvers::Status::user_stopped,
                                             solvers::Status::non_finite};
 
-// File access for writing: metadata reaches the disk only at an explicit flush (no evictions),
-// and freed file space is never reused, so the on-disk state between two flushes is always the
-// state of the last flush plus unreferenced bytes past its end of file.
+// File access for writing: metadata reaches the disk only at an explicit flush (no evictions).
+// Raw data only ever goes to newly allocated space (the sec2 driver keeps metadata and raw data
+// in separate free lists, and the log never frees raw data), so between two flushes the file on
+// disk is the state of the last flush plus bytes it does not reference. Format 1.8 (checksummed
+// metadata, superblock v2) rather than 1.10, whose superblock v3 marks a file left open by a
+// killed writer as unopenable until `h5clear`.
 Handle writer_access(const Context& c) {
   Handle fapl = c.check(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create file access list");
   c.check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18),
@@ -48,13 +51,6 @@ Handle writer_access(const Context& c) {
   config.decr_mode = H5C_decr__off;
   c.check(H5Pset_mdc_config(fapl.get(), &config), "cannot configure the metadata cache");
   return fapl;
-}
-
-Handle writer_creation(const Context& c) {
-  Handle fcpl = c.check(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "cannot create file creation list");
-  c.check(H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, false, 1),
-          "cannot set the file space strategy");
-  return fcpl;
 }
 
 void check_snapshot(const Mlp& net, const Snapshot& s) {
@@ -121,8 +117,7 @@ FisherLogWriter::FisherLogWriter(const std::string& path, const FisherLogHeader&
   const Context c{path, ""};
   impl_ = std::make_unique<Impl>();
   impl_->fapl = writer_access(c);
-  Handle fcpl = writer_creation(c);
-  impl_->file = c.check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), impl_->fapl.get()),
+  impl_->file = c.check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, impl_->fapl.get()),
                         H5Fclose, "cannot create the file");
   const hid_t root = impl_->file.get();
   detail::write_attribute(c, root, "format_version", header.format_version);

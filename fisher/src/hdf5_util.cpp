@@ -155,13 +155,14 @@ void write_attribute(const Context& c, hid_t loc, const std::string& name,
 
 void write_attribute(const Context& c, hid_t loc, const std::string& name,
                      const std::string& value) {
-  // Variable-length UTF-8: h5py reads it as a Python str.
+  // Fixed-length, so the text sits in the (checksummed) object header: variable-length strings
+  // live in the global heap, which has no checksum and which HDF5 reads unchecked.
   Handle type = c.check(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create a string type");
-  c.check(H5Tset_size(type.get(), H5T_VARIABLE), "cannot create a string type");
+  c.check(H5Tset_size(type.get(), value.size() + 1), "cannot create a string type");
+  c.check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), "cannot create a string type");
   c.check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot create a string type");
   Handle s = scalar_space(c);
-  const char* p = value.c_str();
-  write_attr(c, loc, name, type.get(), type.get(), s.get(), &p);
+  write_attr(c, loc, name, type.get(), type.get(), s.get(), value.c_str());
 }
 
 void write_dataset(const Context& c, hid_t loc, const std::string& name, const double* data,
@@ -215,6 +216,9 @@ std::string read_string_attribute(const Context& c, hid_t loc, const std::string
   if (variable > 0) {
     Handle mem = c.check(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create a string type");
     c.check(H5Tset_size(mem.get(), H5T_VARIABLE), "cannot create a string type");
+    const H5T_cset_t cset = H5Tget_cset(type.get());  // HDF5 does not convert ASCII <-> UTF-8
+    if (cset < 0) c.fail_hdf5("cannot read the type of attribute '" + name + "'");
+    c.check(H5Tset_cset(mem.get(), cset), "cannot create a string type");
     char* p = nullptr;
     c.check(H5Aread(a.get(), mem.get(), &p), "cannot read attribute '" + name + "'");
     std::string value = p ? p : "";

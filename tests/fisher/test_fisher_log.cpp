@@ -1,0 +1,311 @@
+// The HDF5 Fisher log: round trip, survival of a SIGKILLed writer, and clear errors for missing,
+// foreign, truncated, corrupt and wrong-version files.
+
+#include "fisherkit/fisher/fisher_log.hpp"
+
+#include "log_fixtures.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+namespace fisherkit::fisher {
+namespace {
+
+using ::testing::AllOf;
+using testing::expect_same_snapshot;
+using ::testing::HasSubstr;
+using testing::make_snapshot;
+using testing::test_header;
+
+namespace fs = std::filesystem;
+
+class FisherLogTest : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::scratch_dir("fisher_log"); }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // A complete log of `count` snapshots.
+  std::string write_log(const std::string& name, int count) {
+    const std::string p = path(name);
+    FisherLogWriter w(p, test_header());
+    for (int i = 0; i < count; ++i) w.append(make_snapshot(net_, i));
+    return p;
+  }
+
+  // The message of the FisherLogError that opening and reading every snapshot raises.
+  static std::string open_error(const std::string& p) {
+    try {
+      FisherLogReader r(p);
+      for (std::int64_t i = 0; i < r.count(); ++i) r.read(i);
+    } catch (const FisherLogError& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  fs::path dir_;
+  Mlp net_{test_header().spec};
+};
+
+TEST_F(FisherLogTest, RoundTripRestoresHeaderSnapshotsAndSolveRecords) {
+  const std::string p = path("run.h5");
+  {
+    FisherLogWriter w(p, test_header());
+    for (int i = 0; i < 4; ++i) w.append(make_snapshot(net_, i, 8 + i));
+    EXPECT_EQ(w.count(), 4);
+  }
+  const FisherLogReader r(p);
+  const FisherLogHeader h = r.header();
+  EXPECT_EQ(h.format_version, kFisherLogFormatVersion);
+  EXPECT_EQ(h.spec.layers, test_header().spec.layers);
+  EXPECT_EQ(h.spec.activation, Activation::tanh);
+  EXPECT_EQ(h.beta, 1.0);
+  EXPECT_EQ(h.env, "CartPole-v0");
+  EXPECT_EQ(h.seed, test_header().seed);
+  ASSERT_EQ(r.count(), 4);
+  for (int i = 0; i < 4; ++i) {
+    SCOPED_TRACE(i);
+    expect_same_snapshot(r.read(i), make_snapshot(net_, i, 8 + i));
+  }
+  EXPECT_THROW(r.read(4), std::out_of_range);
+  EXPECT_THROW(r.read(-1), std::out_of_range);
+}
+
+TEST_F(FisherLogTest, SnapshotRebuildsTheExactOperatorGradientAndDamping) {
+  const std::string p = write_log("run.h5", 2);
+  const FisherLogReader r(p);
+  const Snapshot back = r.read(1);
+  const Snapshot orig = make_snapshot(net_, 1);
+  const FisherOperator f_back = back.fisher(r.network(), r.header().beta);
+  const FisherOperator f_orig = orig.fisher(net_, 1.0);
+  std::mt19937_64 rng(3);
+  const Vector v = testing::random_vector(net_.num_params(), rng);
+  Vector a(net_.num_params()), b(net_.num_params());
+  f_back.apply(v, a);
+  f_orig.apply(v, b);
+  EXPECT_EQ(a, b);
+  // The gradient is the TD gradient of the stored batch.
+  TdLossWorkspace ws;
+  Vector g(net_.num_params());
+  td_loss_and_gradient(r.network(), back.theta, back.states, back.actions, back.targets, g, ws);
+  EXPECT_EQ(g, back.grad);
+  EXPECT_EQ(back.damping, orig.damping);
+}
+
+TEST_F(FisherLogTest, ReopeningEveryFewSnapshotsKeepsThemAll) {
+  const std::string p = path("reopen.h5");
+  {
+    FisherLogWriter w(p, test_header(), {.reopen_every = 2});
+    for (int i = 0; i < 5; ++i) w.append(make_snapshot(net_, i));
+  }
+  const FisherLogReader r(p);
+  ASSERT_EQ(r.count(), 5);
+  for (int i = 0; i < 5; ++i) expect_same_snapshot(r.read(i), make_snapshot(net_, i));
+}
+
+TEST_F(FisherLogTest, InvalidSnapshotIsRejectedAndTheFileStaysReadable) {
+  const std::string p = path("bad.h5");
+  {
+    FisherLogWriter w(p, test_header());
+    w.append(make_snapshot(net_, 0));
+    Snapshot s = make_snapshot(net_, 1);
+    s.theta.conservativeResize(s.theta.size() - 1);
+    EXPECT_THROW(w.append(s), std::invalid_argument);
+    s = make_snapshot(net_, 1);
+    s.actions[0] = 3;
+    EXPECT_THROW(w.append(s), std::invalid_argument);
+    s = make_snapshot(net_, 1);
+    s.states.conservativeResize(Eigen::NoChange, 5);
+    EXPECT_THROW(w.append(s), std::invalid_argument);
+    w.append(make_snapshot(net_, 1));
+  }
+  const FisherLogReader r(p);
+  ASSERT_EQ(r.count(), 2);
+  expect_same_snapshot(r.read(1), make_snapshot(net_, 1));
+}
+
+TEST_F(FisherLogTest, HalfWrittenTrailingSnapshotIsIgnored) {
+  const std::string p = write_log("half.h5", 3);
+  {
+    // What a writer killed inside append could leave: a group with some datasets, no attributes.
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t g = H5Gcreate2(f, "/snapshots/3", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(g, 0);
+    const hsize_t dims[1] = {static_cast<hsize_t>(net_.num_params())};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t d =
+        H5Dcreate2(g, "theta", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Gclose(g);
+    H5Fclose(f);
+  }
+  const FisherLogReader r(p);
+  ASSERT_EQ(r.count(), 3);
+  for (int i = 0; i < 3; ++i) expect_same_snapshot(r.read(i), make_snapshot(net_, i));
+}
+
+// The child writes snapshots as fast as it can and reports each completed append on a pipe; the
+// parent kills it with SIGKILL after `wait_for` reports, then reads the file back.
+TEST_F(FisherLogTest, EverySnapshotCompletedBeforeSigkillReadsBack) {
+  for (int wait_for : {1, 2, 5, 9, 14}) {
+    SCOPED_TRACE(wait_for);
+    const std::string p = path("killed_" + std::to_string(wait_for) + ".h5");
+    int fds[2];
+    ASSERT_EQ(::pipe(fds), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      ::close(fds[0]);
+      try {
+        FisherLogWriter w(p, test_header(), {.reopen_every = 4});
+        for (std::int64_t i = 0; i < 100000; ++i) {
+          w.append(make_snapshot(net_, i, 128));
+          const char done = 1;
+          if (::write(fds[1], &done, 1) != 1) ::_exit(3);
+        }
+      } catch (...) {
+        ::_exit(2);
+      }
+      ::_exit(0);
+    }
+    ::close(fds[1]);
+    int reported = 0;
+    char byte;
+    while (reported < wait_for && ::read(fds[0], &byte, 1) == 1) ++reported;
+    ASSERT_EQ(::kill(child, SIGKILL), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    // Reports that were in flight when the kill landed count too.
+    while (::read(fds[0], &byte, 1) == 1) ++reported;
+    ::close(fds[0]);
+    ASSERT_TRUE(WIFSIGNALED(status))
+        << "the writer ended before the kill (status " << status << ")";
+    ASSERT_GE(reported, wait_for);
+    const FisherLogReader r(p);
+    ASSERT_GE(r.count(), reported);
+    for (std::int64_t i = 0; i < r.count(); ++i) {
+      SCOPED_TRACE(i);
+      expect_same_snapshot(r.read(i), make_snapshot(net_, i, 128));
+    }
+  }
+}
+
+TEST_F(FisherLogTest, MissingFileIsNamed) {
+  const std::string p = path("nowhere.h5");
+  EXPECT_THAT(open_error(p), AllOf(HasSubstr(p), HasSubstr("no such file")));
+}
+
+TEST_F(FisherLogTest, ForeignFileIsNotAnHdf5File) {
+  const std::string p = path("text.h5");
+  std::ofstream(p) << "theta,states\n1,2\n";
+  EXPECT_THAT(open_error(p), AllOf(HasSubstr(p), HasSubstr("not an HDF5 file")));
+}
+
+TEST_F(FisherLogTest, TruncatedFilesGiveAClearError) {
+  const std::string p = write_log("full.h5", 3);
+  std::ifstream in(p, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1000u);
+  for (std::size_t keep : {std::size_t{0}, std::size_t{7}, std::size_t{100}, bytes.size() / 3,
+                           bytes.size() / 2, bytes.size() - 100, bytes.size() - 1}) {
+    SCOPED_TRACE(keep);
+    const std::string t = path("truncated.h5");
+    std::ofstream(t, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(keep));
+    const std::string msg = open_error(t);
+    EXPECT_THAT(msg, HasSubstr(t));
+    EXPECT_FALSE(msg.empty());
+  }
+}
+
+TEST_F(FisherLogTest, CorruptBytesNeverCrashTheReader) {
+  const std::string p = write_log("full.h5", 3);
+  std::ifstream in(p, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  int errors = 0;
+  const std::size_t step = bytes.size() / 199;
+  for (std::size_t at = 0; at + 16 < bytes.size(); at += step) {
+    std::string bad = bytes;
+    for (std::size_t i = 0; i < 16; ++i) bad[at + i] = static_cast<char>(0xA5 ^ (i * 37));
+    const std::string t = path("corrupt.h5");
+    std::ofstream(t, std::ios::binary).write(bad.data(), static_cast<std::streamsize>(bad.size()));
+    const std::string msg = open_error(t);
+    if (!msg.empty()) {
+      ++errors;
+      EXPECT_THAT(msg, HasSubstr(t));
+    }
+  }
+  // Metadata is checksummed, so corruption outside raw data is caught (the superblock at least).
+  EXPECT_GT(errors, 0);
+  std::string bad = bytes;
+  bad[0] = 'X';
+  const std::string t = path("signature.h5");
+  std::ofstream(t, std::ios::binary).write(bad.data(), static_cast<std::streamsize>(bad.size()));
+  EXPECT_THAT(open_error(t), HasSubstr("not an HDF5 file"));
+}
+
+TEST_F(FisherLogTest, WrongFormatVersionIsRejected) {
+  const std::string p = write_log("v2.h5", 1);
+  {
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
+    const int version = 2;
+    ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT, &version), 0);
+    H5Aclose(a);
+    H5Fclose(f);
+  }
+  EXPECT_THAT(open_error(p), AllOf(HasSubstr(p), HasSubstr("unsupported format_version 2")));
+}
+
+TEST_F(FisherLogTest, MissingHeaderAttributeIsNamed) {
+  const std::string p = write_log("nolayers.h5", 1);
+  {
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Adelete(f, "layers"), 0);
+    H5Fclose(f);
+  }
+  EXPECT_THAT(open_error(p), HasSubstr("missing attribute 'layers'"));
+}
+
+TEST_F(FisherLogTest, DatasetOfTheWrongShapeIsNamed) {
+  const std::string p = write_log("shape.h5", 2);
+  {
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(H5Ldelete(f, "/snapshots/1/grad", H5P_DEFAULT), 0);
+    const hsize_t dims[1] = {5};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const double zeros[5] = {};
+    const hid_t d = H5Dcreate2(f, "/snapshots/1/grad", H5T_IEEE_F64LE, space, H5P_DEFAULT,
+                               H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros), 0);
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  const FisherLogReader r(p);
+  EXPECT_NO_THROW(r.read(0));
+  try {
+    r.read(1);
+    ADD_FAILURE() << "no error";
+  } catch (const FisherLogError& e) {
+    EXPECT_THAT(std::string(e.what()),
+                AllOf(HasSubstr("snapshot 1"), HasSubstr("'grad'"), HasSubstr("5 elements")));
+  }
+}
+
+}  // namespace
+}  // namespace fisherkit::fisher
