@@ -1,0 +1,187 @@
+#pragma once
+// Exact low-rank solve of (s JᵀJ + d I) x = b, J of m rows and p columns, d > 0, by the
+// Woodbury identity:  x = (b − s Jᵀ (s J Jᵀ + d I)⁻¹ J b) / d.
+// With the Fisher average s = 1/m this is x = (b − Jᵀ (J Jᵀ + m d I)⁻¹ J b) / d. The only
+// factorisation is an m × m Cholesky of s G + d I (G = J Jᵀ, the Gram matrix), so a solve costs
+// one J v, one Jᵀ u and O(m³/3) instead of the O(p³/3) of a dense Cholesky of the p × p matrix.
+//
+// The factor is any LowRankFactor: an explicit J (DenseFactor) or an object that supplies the
+// products and the Gram matrix without forming J (the fisher library's). WoodburySolver computes
+// G once and keeps it (and the Cholesky of the last damping value) across solves; woodbury_solve is
+// the one-shot form.
+
+#include "fisherkit/solvers/detail/exact_checks.hpp"
+#include "fisherkit/solvers/low_rank_factor.hpp"
+#include "fisherkit/solvers/solve_result.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace fisherkit::solvers {
+
+struct WoodburyOptions {
+  /// s in s JᵀJ + d I; a value <= 0 selects the Fisher average s = 1/m.
+  double scale = 0;
+  /// Steps of iterative refinement x += A⁻¹ (b − A x), each one more J v and Jᵀ u (and one for
+  /// the residual). The plain formula loses accuracy to cancellation when d ≪ s‖G‖; one step
+  /// brings it back to the level of a dense Cholesky.
+  int refinement_steps = 0;
+  /// Recompute ‖b − A x‖ at exit through the products (one more J v and Jᵀ u).
+  bool compute_residual = false;
+};
+
+template <LowRankFactor Factor>
+class WoodburySolver {
+ public:
+  /// Computes the Gram matrix G = J Jᵀ once; the factor must outlive the solver.
+  explicit WoodburySolver(const Factor& factor, WoodburyOptions options = {})
+      : factor_(&factor), options_(options) {
+    if (factor.rows() < 1 || factor.cols() < 1) {
+      throw std::invalid_argument("woodbury: the factor J must have at least one row and column");
+    }
+    if (options_.refinement_steps < 0) {
+      throw std::invalid_argument("woodbury: refinement_steps must be >= 0");
+    }
+    if (!(options_.scale > 0)) options_.scale = 1.0 / static_cast<double>(factor.rows());
+    if (!std::isfinite(options_.scale))
+      throw std::invalid_argument("woodbury: scale must be finite");
+    factor.gram(gram_);
+    detail::require_size(gram_.rows(), factor.rows(), "woodbury", "Gram matrix rows");
+    detail::require_size(gram_.cols(), factor.rows(), "woodbury", "Gram matrix columns");
+    gram_finite_ = gram_.allFinite();
+  }
+
+  Eigen::Index rows() const { return factor_->rows(); }  ///< m
+  Eigen::Index size() const { return factor_->cols(); }  ///< p, the size of the system
+  double scale() const { return options_.scale; }
+  const Matrix& gram() const { return gram_; }
+
+  /// Solves (s JᵀJ + d I) x = b for d > 0 (std::invalid_argument otherwise). Statuses:
+  /// solved_rtol, zero_rhs, non_finite (b, G or a product), not_positive_definite (the m × m
+  /// pivot fell below m · eps · ‖s G + d I‖_max, i.e. d is negligible against s G).
+  SolveResult solve(ConstVectorRef b, double damping) {
+    detail::Stopwatch clock;
+    detail::require_size(b.size(), size(), "woodbury", "the right-hand side b");
+    if (!std::isfinite(damping) || !(damping > 0)) {
+      throw std::invalid_argument("woodbury: damping must be finite and > 0, got " +
+                                  std::to_string(damping));
+    }
+    SolveResult r = solve_impl(b, damping);
+    r.stats.seconds = clock.seconds();
+    return r;
+  }
+
+ private:
+  SolveResult solve_impl(ConstVectorRef b, double damping) {
+    const Eigen::Index p = size();
+    if (!b.allFinite()) {
+      return detail::failure(p, Status::non_finite,
+                             "woodbury: the right-hand side b has a non-finite entry");
+    }
+    if (!gram_finite_) {
+      return detail::failure(p, Status::non_finite,
+                             "woodbury: the Gram matrix J Jᵀ has a non-finite entry");
+    }
+    if (b.isZero(0)) return detail::zero_solution(p);
+    if (auto failed = factorize(damping)) return std::move(*failed);
+
+    SolveResult r;
+    r.x.resize(p);
+    if (!apply_inverse(b, damping, r.x)) {
+      return detail::failure(p, Status::non_finite,
+                             "woodbury: a product J v or Jᵀ u is non-finite");
+    }
+    Vector residual(p);
+    Vector correction(p);
+    for (int step = 0; step < options_.refinement_steps; ++step) {
+      residual_of(b, damping, r.x, residual);
+      if (!apply_inverse(residual, damping, correction)) {
+        return detail::failure(p, Status::non_finite,
+                               "woodbury: a product J v or Jᵀ u is non-finite");
+      }
+      r.x += correction;
+    }
+    if (options_.compute_residual) {
+      residual_of(b, damping, r.x, residual);
+      r.stats.true_residual_norm = residual.norm();
+      r.stats.rnorm = r.stats.true_residual_norm;
+    }
+    if (!r.x.allFinite()) {
+      return detail::failure(p, Status::non_finite, "woodbury: the solution is non-finite");
+    }
+    r.status = Status::solved_rtol;
+    r.message = "woodbury: solved through the m x m Cholesky of s J Jᵀ + d I";
+    r.stats.iterations = 1 + options_.refinement_steps;
+    r.stats.xnorm = r.x.norm();
+    return r;
+  }
+
+  // Factorises K = s G + d I unless the last call already did for this damping value.
+  std::optional<SolveResult> factorize(double damping) {
+    if (factored_damping_ == damping) return std::nullopt;
+    factored_damping_.reset();
+    Matrix k = options_.scale * gram_;
+    k.diagonal().array() += damping;
+    const double tol = detail::pivot_tolerance(k.rows(), k.cwiseAbs().maxCoeff());
+    llt_.compute(k);
+    const Eigen::Index m = k.rows();
+    if (llt_.info() != Eigen::Success) {
+      return detail::failure(size(), Status::not_positive_definite,
+                             "woodbury: s J Jᵀ + d I is not positive definite");
+    }
+    const double min_pivot = llt_.matrixLLT().diagonal().array().square().minCoeff();
+    if (!(min_pivot > tol)) {
+      return detail::failure(size(), Status::not_positive_definite,
+                             "woodbury: a pivot of s J Jᵀ + d I (" + std::to_string(min_pivot) +
+                                 ") is negligible against m * eps * max|K| = " +
+                                 std::to_string(tol) + " (m = " + std::to_string(m) + ")");
+    }
+    factored_damping_ = damping;
+    return std::nullopt;
+  }
+
+  // out = (b − s Jᵀ K⁻¹ J b) / d; false when a product is non-finite.
+  bool apply_inverse(ConstVectorRef b, double damping, Vector& out) {
+    u_.resize(rows());
+    factor_->multiply(b, u_);
+    if (!u_.allFinite()) return false;
+    llt_.solveInPlace(u_);
+    factor_->multiply_transpose(u_, out);
+    if (!out.allFinite()) return false;
+    out = (b - options_.scale * out) / damping;
+    return true;
+  }
+
+  // residual = b − (s JᵀJ x + d x)
+  void residual_of(ConstVectorRef b, double damping, const Vector& x, Vector& residual) {
+    u_.resize(rows());
+    factor_->multiply(x, u_);
+    factor_->multiply_transpose(u_, residual);
+    residual = b - options_.scale * residual - damping * x;
+  }
+
+  const Factor* factor_;
+  WoodburyOptions options_;
+  Matrix gram_;
+  bool gram_finite_ = true;
+  Eigen::LLT<Matrix> llt_;
+  std::optional<double> factored_damping_;
+  Vector u_;
+};
+
+/// One-shot form: forms the Gram matrix, factorises and solves once.
+template <LowRankFactor Factor>
+SolveResult woodbury_solve(const Factor& factor, ConstVectorRef b, double damping,
+                           WoodburyOptions options = {}) {
+  detail::Stopwatch clock;
+  WoodburySolver<Factor> solver(factor, options);
+  SolveResult r = solver.solve(b, damping);
+  r.stats.seconds = clock.seconds();
+  return r;
+}
+
+}  // namespace fisherkit::solvers
