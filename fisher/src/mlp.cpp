@@ -1,10 +1,45 @@
 #include "fisherkit/fisher/mlp.hpp"
 
+#include "gemm.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace fisherkit::fisher {
+
+namespace {
+
+using detail::gemm_add;
+using detail::Layout;
+
+// out += x · Wᵀ: x is n × in (column-major), W the row-major out × in block of θ at w, so Wᵀ is
+// column-major with leading dimension in.
+void add_times_wt(const ConstMatrixRef& x, const double* w, Eigen::Index fan_out, Matrix& out,
+                  Vector& ba, Vector& bb) {
+  gemm_add<Layout::col_major, Layout::col_major>(x.rows(), fan_out, x.cols(), x.data(),
+                                                 x.outerStride(), w, x.cols(), out.data(),
+                                                 out.rows(), 1.0, ba, bb);
+}
+
+// out += d · W: d is n × out (column-major), W the row-major out × in block of θ at w.
+void add_times_w(const ConstMatrixRef& d, const double* w, Eigen::Index fan_in, Matrix& out,
+                 Vector& ba, Vector& bb) {
+  gemm_add<Layout::col_major, Layout::row_major>(d.rows(), fan_in, d.cols(), d.data(),
+                                                 d.outerStride(), w, fan_in, out.data(), out.rows(),
+                                                 1.0, ba, bb);
+}
+
+// g += dᵀ · h written as the row-major out × in block at g, i.e. gᵀ (column-major in × out)
+// += hᵀ · d, with hᵀ the row-major view of the column-major n × in h.
+void add_gradient(const ConstMatrixRef& d, const ConstMatrixRef& h, double* g, Vector& ba,
+                  Vector& bb) {
+  gemm_add<Layout::row_major, Layout::col_major>(h.cols(), d.cols(), h.rows(), h.data(),
+                                                 h.outerStride(), d.data(), d.outerStride(), g,
+                                                 h.cols(), 1.0, ba, bb);
+}
+
+}  // namespace
 
 std::string_view to_string(Activation a) {
   switch (a) {
@@ -83,8 +118,8 @@ void Mlp::forward(ConstVectorRef theta, const Matrix& states, MlpWorkspace& ws) 
     const Matrix& in = ws.layer_input(l);
     Matrix& z = ws.h_[l + 1];
     z.resize(n, fan_out(l));  // no allocation when the size is unchanged
-    z.noalias() = in * weights(theta, l).transpose();
-    z.rowwise() += bias(theta, l).transpose();
+    z.noalias() = bias(theta, l).transpose().replicate(n, 1);
+    add_times_wt(in, theta.data() + weight_offset(l), fan_out(l), z, ws.gemm_a_, ws.gemm_b_);
     if (l + 1 == L) break;
     Matrix& d = ws.d_[l + 1];
     d.resize(n, fan_out(l));
@@ -117,9 +152,11 @@ void Mlp::jvp(ConstVectorRef theta, ConstVectorRef v, MlpWorkspace& ws, Matrix& 
     Eigen::Map<const RowMatrix> dw(v.data() + weight_offset(l), fan_out(l), fan_in(l));
     Eigen::Map<const Vector> db(v.data() + bias_offset(l), fan_out(l));
     // d z_{l+1} = d h_l Wᵀ + h_l dWᵀ + 1 dbᵀ, with d h_0 = 0 (the states are constant).
-    dz.noalias() = ws.layer_input(l) * dw.transpose();
-    if (l > 0) dz.noalias() += ws.t_[l] * weights(theta, l).transpose();
-    dz.rowwise() += db.transpose();
+    dz.noalias() = db.transpose().replicate(n, 1);
+    add_times_wt(ws.layer_input(l), dw.data(), fan_out(l), dz, ws.gemm_a_, ws.gemm_b_);
+    if (l > 0)
+      add_times_wt(ws.t_[l], theta.data() + weight_offset(l), fan_out(l), dz, ws.gemm_a_,
+                   ws.gemm_b_);
     if (l + 1 < L) dz.array() *= ws.d_[l + 1].array();
   }
 }
@@ -140,12 +177,13 @@ void Mlp::vjp(ConstVectorRef theta, const ConstMatrixRef& u, MlpWorkspace& ws,
     const ConstMatrixRef delta = (l + 1 == L) ? u : ConstMatrixRef(ws.delta_[l + 1]);
     Eigen::Map<RowMatrix> gw(grad.data() + weight_offset(l), fan_out(l), fan_in(l));
     Eigen::Map<Vector> gb(grad.data() + bias_offset(l), fan_out(l));
-    gw.noalias() = delta.transpose() * ws.layer_input(l);
+    gw.setZero();
+    add_gradient(delta, ws.layer_input(l), gw.data(), ws.gemm_a_, ws.gemm_b_);
     gb.noalias() = delta.colwise().sum().transpose();
     if (l == 0) break;
     Matrix& prev = ws.delta_[l];
-    prev.resize(n, fan_in(l));
-    prev.noalias() = delta * weights(theta, l);
+    prev.setZero(n, fan_in(l));
+    add_times_w(delta, theta.data() + weight_offset(l), fan_in(l), prev, ws.gemm_a_, ws.gemm_b_);
     prev.array() *= ws.d_[l].array();
   }
 }
@@ -170,7 +208,9 @@ void Mlp::backpropagate_outputs(ConstVectorRef theta, MlpWorkspace& ws) const {
       for (int a = 0; a < k; ++a)
         s.middleRows(a * n, n) = ws.d_[l + 1].array().rowwise() * w.row(a).array();
     } else {
-      s.noalias() = ws.seed_[l + 1] * weights(theta, l + 1);
+      s.setZero();
+      add_times_w(ws.seed_[l + 1], theta.data() + weight_offset(l + 1), fan_in(l + 1), s,
+                  ws.gemm_a_, ws.gemm_b_);
       for (int a = 0; a < k; ++a) s.middleRows(a * n, n).array() *= ws.d_[l + 1].array();
     }
   }

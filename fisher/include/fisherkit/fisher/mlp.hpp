@@ -64,6 +64,7 @@ class MlpWorkspace {
   std::vector<Matrix> t_;      // tangents (JVP)
   std::vector<Matrix> delta_;  // adjoints (VJP)
   std::vector<Matrix> seed_;   // per-output adjoints (Jacobian, Gram)
+  Vector gemm_a_, gemm_b_;     // GEMM packing buffers (see src/gemm.hpp)
 };
 
 class Mlp {

@@ -1,0 +1,50 @@
+#pragma once
+// C += alpha · A · B for the network passes, with packing buffers kept in the workspace.
+//
+// Why not `c.noalias() += a * b`: Eigen's GEMM packs its operands into buffers it allocates on
+// every call once they exceed EIGEN_STACK_ALLOCATION_LIMIT (128 KB, i.e. a depth above 128 for
+// 128-row panels). glibc then maps, faults in and trims those pages every time, which made the
+// 8-256-128-4 passes about 4× slower than the arithmetic. Eigen's kernel accepts caller-owned
+// buffers through its level-3 blocking object; this uses that (Eigen 3.4 internal API).
+
+#include <Eigen/Core>
+
+namespace fisherkit::fisher::detail {
+
+/// The storage of a GEMM operand: column-major, or row-major (a transposed column-major view).
+enum class Layout { col_major, row_major };
+
+class GemmBlocking : public Eigen::internal::level3_blocking<double, double> {
+ public:
+  GemmBlocking(Eigen::VectorXd& buffer_a, Eigen::VectorXd& buffer_b, Eigen::Index rows,
+               Eigen::Index cols, Eigen::Index depth) {
+    Eigen::Index kc = depth, mc = rows, nc = cols;
+    Eigen::internal::computeProductBlockingSizes<double, double, 1, Eigen::Index>(kc, mc, nc, 1);
+    m_kc = kc;
+    m_mc = mc;
+    m_nc = nc;
+    // Grow only: in a training loop the sizes repeat, so this allocates once.
+    if (buffer_a.size() < kc * mc) buffer_a.resize(kc * mc);
+    if (buffer_b.size() < kc * nc) buffer_b.resize(kc * nc);
+    m_blockA = buffer_a.data();
+    m_blockB = buffer_b.data();
+  }
+};
+
+/// C (rows × cols, column-major, leading dimension ldc) += alpha · A (rows × depth) · B
+/// (depth × cols), each operand given by its storage layout and leading dimension.
+template <Layout LA, Layout LB>
+void gemm_add(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth, const double* a,
+              Eigen::Index lda, const double* b, Eigen::Index ldb, double* c, Eigen::Index ldc,
+              double alpha, Eigen::VectorXd& buffer_a, Eigen::VectorXd& buffer_b) {
+  if (rows == 0 || cols == 0 || depth == 0) return;
+  constexpr int kOrderA = LA == Layout::col_major ? Eigen::ColMajor : Eigen::RowMajor;
+  constexpr int kOrderB = LB == Layout::col_major ? Eigen::ColMajor : Eigen::RowMajor;
+  GemmBlocking blocking(buffer_a, buffer_b, rows, cols, depth);
+  Eigen::internal::general_matrix_matrix_product<Eigen::Index, double, kOrderA, false, double,
+                                                 kOrderB, false, Eigen::ColMajor,
+                                                 1>::run(rows, cols, depth, a, lda, b, ldb, c, 1,
+                                                         ldc, alpha, blocking, nullptr);
+}
+
+}  // namespace fisherkit::fisher::detail
