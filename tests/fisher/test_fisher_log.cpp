@@ -16,6 +16,10 @@
 #include <fstream>
 #include <iterator>
 
+// HDF5 1.10 leaks some of its own bookkeeping when it gives up on a corrupt file (inside
+// libhdf5, after our handles are closed); LeakSanitizer should not count that against us.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial.so\n"; }
+
 namespace fisherkit::fisher {
 namespace {
 
