@@ -193,6 +193,7 @@ void FisherLogWriter::append(const Snapshot& s) {
   detail::write_attribute(c, gid, "update", s.update);
   detail::write_attribute(c, gid, "episode", s.episode);
   if (!g.reset()) c.fail_hdf5("cannot close the group");
+  if (options_.before_commit) options_.before_commit(count_);
   c.check(H5Fflush(impl_->file.get(), H5F_SCOPE_GLOBAL), "cannot flush the file");
   ++count_;
   if (count_ % options_.reopen_every == 0) {

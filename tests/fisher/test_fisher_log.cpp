@@ -18,7 +18,9 @@
 
 // HDF5 1.10 leaks some of its own bookkeeping when it gives up on a corrupt file (inside
 // libhdf5, after our handles are closed); LeakSanitizer should not count that against us.
-extern "C" const char* __lsan_default_suppressions() { return "leak:libhdf5_serial.so\n"; }
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libhdf5_serial.so\n";
+}
 
 namespace fisherkit::fisher {
 namespace {
@@ -108,7 +110,9 @@ TEST_F(FisherLogTest, SnapshotRebuildsTheExactOperatorGradientAndDamping) {
 TEST_F(FisherLogTest, ReopeningEveryFewSnapshotsKeepsThemAll) {
   const std::string p = path("reopen.h5");
   {
-    FisherLogWriter w(p, test_header(), {.reopen_every = 2});
+    FisherLogWriterOptions options;
+    options.reopen_every = 2;
+    FisherLogWriter w(p, test_header(), options);
     for (int i = 0; i < 5; ++i) w.append(make_snapshot(net_, i));
   }
   const FisherLogReader r(p);
@@ -160,50 +164,85 @@ TEST_F(FisherLogTest, HalfWrittenTrailingSnapshotIsIgnored) {
   for (int i = 0; i < 3; ++i) expect_same_snapshot(r.read(i), make_snapshot(net_, i));
 }
 
-// The child writes snapshots as fast as it can and reports each completed append on a pipe; the
-// parent kills it with SIGKILL after `wait_for` reports, then reads the file back.
-TEST_F(FisherLogTest, EverySnapshotCompletedBeforeSigkillReadsBack) {
-  for (int wait_for : {1, 2, 5, 9, 14}) {
-    SCOPED_TRACE(wait_for);
-    const std::string p = path("killed_" + std::to_string(wait_for) + ".h5");
-    int fds[2];
-    ASSERT_EQ(::pipe(fds), 0);
+// A child process writes snapshots; while it is inside append for snapshot `stop_at` (its data
+// written, its commit not yet flushed) it tells the parent and waits, and the parent SIGKILLs it.
+// Every snapshot before `stop_at` must read back, and the half-written one must not appear.
+TEST_F(FisherLogTest, SigkillInsideAppendKeepsEveryCompletedSnapshot) {
+  for (std::int64_t stop_at : {0, 1, 3, 4, 9}) {  // reopen_every = 4: also right after a reopen
+    SCOPED_TRACE(stop_at);
+    const std::string p = path("killed_" + std::to_string(stop_at) + ".h5");
+    int to_parent[2];
+    ASSERT_EQ(::pipe(to_parent), 0);
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
     if (child == 0) {
-      ::close(fds[0]);
+      ::close(to_parent[0]);
       try {
-        FisherLogWriter w(p, test_header(), {.reopen_every = 4});
-        for (std::int64_t i = 0; i < 100000; ++i) {
-          w.append(make_snapshot(net_, i, 128));
-          const char done = 1;
-          if (::write(fds[1], &done, 1) != 1) ::_exit(3);
-        }
+        FisherLogWriterOptions options;
+        options.reopen_every = 4;
+        options.before_commit = [&](std::int64_t index) {
+          if (index != stop_at) return;
+          const char stopped = 1;
+          if (::write(to_parent[1], &stopped, 1) != 1) ::_exit(3);
+          for (;;) ::pause();  // until the SIGKILL
+        };
+        FisherLogWriter w(p, test_header(), options);
+        for (std::int64_t i = 0;; ++i) w.append(make_snapshot(net_, i, 128));
       } catch (...) {
         ::_exit(2);
       }
-      ::_exit(0);
     }
-    ::close(fds[1]);
-    int reported = 0;
-    char byte;
-    while (reported < wait_for && ::read(fds[0], &byte, 1) == 1) ++reported;
+    ::close(to_parent[1]);
+    char byte = 0;
+    const bool stopped = ::read(to_parent[0], &byte, 1) == 1;
+    ::close(to_parent[0]);
     ASSERT_EQ(::kill(child, SIGKILL), 0);
     int status = 0;
     ASSERT_EQ(::waitpid(child, &status, 0), child);
-    // Reports that were in flight when the kill landed count too.
-    while (::read(fds[0], &byte, 1) == 1) ++reported;
-    ::close(fds[0]);
-    ASSERT_TRUE(WIFSIGNALED(status))
-        << "the writer ended before the kill (status " << status << ")";
-    ASSERT_GE(reported, wait_for);
+    ASSERT_TRUE(stopped) << "the writer ended early (status " << status << ")";
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
     const FisherLogReader r(p);
-    ASSERT_GE(r.count(), reported);
+    ASSERT_EQ(r.count(), stop_at);
     for (std::int64_t i = 0; i < r.count(); ++i) {
       SCOPED_TRACE(i);
       expect_same_snapshot(r.read(i), make_snapshot(net_, i, 128));
     }
   }
+}
+
+// Killed while idle between snapshots (the usual case: a training step, not a log write, is
+// running), the file holds every snapshot appended.
+TEST_F(FisherLogTest, SigkillBetweenAppendsKeepsEverySnapshot) {
+  const std::int64_t written = 6;
+  const std::string p = path("idle.h5");
+  int to_parent[2];
+  ASSERT_EQ(::pipe(to_parent), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(to_parent[0]);
+    try {
+      FisherLogWriter w(p, test_header());
+      for (std::int64_t i = 0; i < written; ++i) w.append(make_snapshot(net_, i));
+      const char done = 1;
+      if (::write(to_parent[1], &done, 1) != 1) ::_exit(3);
+      for (;;) ::pause();
+    } catch (...) {
+      ::_exit(2);
+    }
+  }
+  ::close(to_parent[1]);
+  char byte = 0;
+  const bool done = ::read(to_parent[0], &byte, 1) == 1;
+  ::close(to_parent[0]);
+  ASSERT_EQ(::kill(child, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(done) << "the writer ended early (status " << status << ")";
+  const FisherLogReader r(p);
+  ASSERT_EQ(r.count(), written);
+  for (std::int64_t i = 0; i < written; ++i)
+    expect_same_snapshot(r.read(i), make_snapshot(net_, i));
 }
 
 TEST_F(FisherLogTest, MissingFileIsNamed) {

@@ -19,15 +19,18 @@
 //                      attributes damping, learning_rate (double), update, episode (int64)
 //
 // The writer flushes after every snapshot and keeps HDF5 from writing metadata in between, so a
-// writer killed at any point leaves a file whose completed snapshots all read back. A snapshot is
-// complete when its attributes (written last) are present; the reader ignores a trailing
-// incomplete group.
+// writer killed between two flushes (while it writes a snapshot, or idle) leaves a file whose
+// completed snapshots all read back. A snapshot is complete when its attributes (written last)
+// are present; the reader ignores a trailing incomplete group. Limitation: HDF5 1.10 updates the
+// group index in place during the flush itself, so a kill landing inside that flush (a short
+// window per snapshot) can leave an index the reader rejects with a FisherLogError.
 
 #include "fisherkit/fisher/fisher_operator.hpp"
 #include "fisherkit/fisher/mlp.hpp"
 #include "fisherkit/solvers/solve_result.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -85,6 +88,10 @@ struct FisherLogWriterOptions {
   /// Close and reopen the file after this many snapshots, so HDF5's metadata cache (kept from
   /// writing between flushes) does not grow without bound.
   int reopen_every = 256;
+  /// Called inside append with the snapshot's index once its data is written and before the
+  /// flush that commits it; empty by default. For fault-injection tests (the SIGKILL test stops
+  /// a writer here) and progress reporting.
+  std::function<void(std::int64_t)> before_commit;
 };
 
 class FisherLogWriter {
