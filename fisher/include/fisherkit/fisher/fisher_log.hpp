@@ -91,7 +91,7 @@ struct FisherLogWriterOptions {
   /// Called inside append with the snapshot's index once its data is written and before the
   /// flush that commits it; empty by default. For fault-injection tests (the SIGKILL test stops
   /// a writer here) and progress reporting.
-  std::function<void(std::int64_t)> before_commit;
+  std::function<void(std::int64_t)> before_commit = {};
 };
 
 class FisherLogWriter {
