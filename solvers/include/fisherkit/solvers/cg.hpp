@@ -1,0 +1,274 @@
+#pragma once
+// Linear conjugate gradients for SPD (A + d I) x = b, optionally preconditioned by an SPD M.
+//
+// Stopping: the recurred residual ‖r_k‖₂ ≤ rtol ‖b‖₂ (2-norm even with a preconditioner; relative
+// to ‖b‖, also with a warm start) → Status::solved_rtol. CG never reports convergence on a matrix
+// it cannot handle: pᵀ(A + dI)p ≤ 0 stops with Status::nonpositive_curvature (x is the last iterate
+// before that direction), rᵀM⁻¹r ≤ 0 with r ≠ 0 (M not SPD) or a non-finite step length with
+// Status::breakdown, NaN/Inf in b, x0 or an operator / preconditioner output with
+// Status::non_finite. Warm start: x0 is used as the first iterate; if ‖b − (A + dI) x0‖ ≤ rtol ‖b‖,
+// x0 is returned after 0 iterations. b = 0 returns x = 0 after 0 iterations (Status::zero_rhs).
+// With `verify_at_exit` (default) ‖b − (A + dI) x‖ is recomputed directly at the end (one operator
+// application) into stats.true_residual_norm; the status is decided by the recurred residual.
+
+#include "fisherkit/solvers/detail/vector_kernels.hpp"
+#include "fisherkit/solvers/krylov_common.hpp"
+#include "fisherkit/solvers/linear_operator.hpp"
+#include "fisherkit/solvers/solve_result.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+namespace fisherkit::solvers {
+
+struct CgOptions {
+  /// Solve (A + damping I) x = b; the shift is applied with each product. Must be ≥ 0.
+  double damping = 0;
+  /// Stop when the recurred ‖r‖₂ ≤ rtol ‖b‖₂.
+  double rtol = 1e-10;
+  /// Iteration cap; default 2 n (Eigen's default). Must be positive.
+  std::optional<int> maxit;
+  /// Optional SPD preconditioner applying M⁻¹ (empty: none, at no cost).
+  Preconditioner preconditioner;
+  /// Optional warm start (empty: x0 = 0). The tolerance stays relative to ‖b‖.
+  Vector x0;
+  /// Optional per-iteration callback; returning true stops with Status::user_stopped.
+  IterationCallback callback;
+  /// Record ‖r_k‖₂ for k = 0..iterations in stats.residual_history.
+  bool record_history = false;
+  /// Recompute ‖b − (A + dI) x‖ directly at exit (1 operator application).
+  bool verify_at_exit = true;
+};
+
+/// Scratch vectors of one solve, reused across solves of the same size.
+struct CgWorkspace {
+  Vector r, p, q, z;
+
+  void resize(Eigen::Index n, bool preconditioned) {
+    r.resize(n);
+    p.resize(n);
+    q.resize(n);
+    if (preconditioned) z.resize(n);
+  }
+};
+
+/// In-place CG: writes into `result` (reusing its storage) with scratch from `ws`.
+template <LinearOperator Op>
+void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
+        SolveResult& result) {
+  using Index = Eigen::Index;
+  const auto t_start = std::chrono::steady_clock::now();
+  const Index n = op.size();
+  detail::check_krylov_arguments("cg", n, b.size(), opt.x0, opt.damping, opt.rtol, opt.maxit);
+  const double d = opt.damping;
+  const int maxit = opt.maxit.value_or(static_cast<int>(std::min<Index>(2 * n, 1 << 30)));
+  const bool precond = static_cast<bool>(opt.preconditioner);
+  const bool warm = opt.x0.size() != 0;
+
+  ws.resize(n, precond);
+  Vector& x = result.x;
+  x.resize(n);
+  detail::reset_stats(result.stats);
+  SolveStats& st = result.stats;
+  std::vector<double>& hist = st.residual_history;
+  if (opt.record_history) hist.reserve(static_cast<std::size_t>(maxit) + 1);
+  result.message.reserve(200);
+  std::int64_t napps = 0;
+  char msg[200];
+  Status status = Status::max_iterations;
+  const char* text = "the iteration limit was reached";
+
+  auto finish = [&](Status s, const char* t) {
+    result.status = s;
+    result.message.assign(t);
+    st.operator_applications = napps;
+    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  };
+
+  if (!b.allFinite()) {
+    x.setZero();
+    return finish(Status::non_finite, "right-hand side b is not finite");
+  }
+  if (warm && !opt.x0.allFinite()) {
+    x.setZero();
+    return finish(Status::non_finite, "warm start x0 is not finite");
+  }
+  const double bnorm = b.norm();
+  if (bnorm == 0) {
+    x.setZero();
+    if (opt.record_history) hist.push_back(0.0);
+    return finish(Status::zero_rhs, "b = 0: the exact solution is x = 0");
+  }
+
+  double* const xp = x.data();
+  double* const rp = ws.r.data();
+  double* const pp = ws.p.data();
+  double* const qp = ws.q.data();
+  const double* bp = b.data();
+  double rr = 0;
+  if (warm) {
+    x = opt.x0;
+    op.apply(x, ws.q);
+    ++napps;
+    rr = detail::fused_sum(n, [&](Index i) {
+      const double t = bp[i] - qp[i] - d * xp[i];
+      rp[i] = t;
+      return t * t;
+    });
+    if (!std::isfinite(rr))
+      return finish(Status::non_finite, "operator output is not finite at iteration 0");
+  } else {
+    x.setZero();
+    ws.r = b;
+    rr = bnorm * bnorm;
+  }
+  const double threshold = opt.rtol * bnorm;
+  double rnorm = std::sqrt(rr);
+  st.rnorm = rnorm;
+  if (opt.record_history) hist.push_back(rnorm);
+  if (rnorm <= threshold) {
+    st.true_residual_norm = rnorm;
+    st.xnorm = x.norm();
+    return finish(rnorm == 0 ? Status::solved_eps : Status::solved_rtol,
+                  "the warm start x0 already satisfies ||b - (A + dI) x0|| <= rtol ||b||");
+  }
+
+  double rho = rr;
+  if (precond) {
+    opt.preconditioner(ws.r, ws.z);
+    rho = ws.r.dot(ws.z);
+    if (!std::isfinite(rho))
+      return finish(Status::non_finite, "preconditioner output is not finite at iteration 0");
+    if (rho <= 0)
+      return finish(Status::breakdown,
+                    "the preconditioner is not positive definite (r'M^-1 r <= 0 at iteration 0)");
+    ws.p = ws.z;
+  } else {
+    ws.p = ws.r;
+  }
+
+  int k = 0;
+  bool stopped = false;
+  while (!stopped) {
+    ++k;
+    op.apply(ws.p, ws.q);
+    ++napps;
+    const double pq = detail::fused_sum(n, [&](Index i) {
+      const double t = qp[i] + d * pp[i];
+      qp[i] = t;
+      return pp[i] * t;
+    });
+    if (!std::isfinite(pq)) {
+      std::snprintf(msg, sizeof msg, "operator output is not finite at iteration %d", k);
+      status = Status::non_finite;
+      text = msg;
+      --k;
+      break;
+    }
+    if (pq <= 0) {
+      std::snprintf(msg, sizeof msg,
+                    "nonpositive curvature p'(A + dI)p = %.3g at iteration %d: A + dI is not "
+                    "positive definite",
+                    pq, k);
+      status = Status::nonpositive_curvature;
+      text = msg;
+      --k;
+      break;
+    }
+    const double alpha = rho / pq;
+    if (!std::isfinite(alpha)) {
+      std::snprintf(msg, sizeof msg, "breakdown: the step length is not finite at iteration %d", k);
+      status = Status::breakdown;
+      text = msg;
+      --k;
+      break;
+    }
+    rr = detail::fused_sum(n, [&](Index i) {
+      xp[i] += alpha * pp[i];
+      const double t = rp[i] - alpha * qp[i];
+      rp[i] = t;
+      return t * t;
+    });
+    rnorm = std::sqrt(rr);
+    if (opt.record_history) hist.push_back(rnorm);
+    if (rnorm <= threshold) {
+      status = Status::solved_rtol;
+      text = "||r|| <= rtol ||b||: a solution to (A + dI) x = b found, given rtol";
+      stopped = true;
+    } else if (k >= maxit) {
+      stopped = true;
+    }
+    if (opt.callback) {
+      const IterationInfo info{k, rnorm, x.norm(), 0.0, 0.0, x};
+      if (opt.callback(info) && !stopped) {
+        status = Status::user_stopped;
+        text = "stopped by the callback";
+        stopped = true;
+      }
+    }
+    if (stopped) break;
+
+    double rho_new = rr;
+    const double* zp = rp;
+    if (precond) {
+      opt.preconditioner(ws.r, ws.z);
+      rho_new = ws.r.dot(ws.z);
+      zp = ws.z.data();
+      if (!std::isfinite(rho_new)) {
+        std::snprintf(msg, sizeof msg, "preconditioner output is not finite at iteration %d", k);
+        status = Status::non_finite;
+        text = msg;
+        break;
+      }
+      if (rho_new <= 0) {
+        std::snprintf(msg, sizeof msg,
+                      "breakdown: r'M^-1 r = %.3g <= 0 at iteration %d (preconditioner not "
+                      "positive definite)",
+                      rho_new, k);
+        status = Status::breakdown;
+        text = msg;
+        break;
+      }
+    }
+    const double beta = rho_new / rho;
+    rho = rho_new;
+    detail::fused_for(n, [&](Index i) { pp[i] = zp[i] + beta * pp[i]; });
+  }
+
+  st.iterations = k;
+  st.rnorm = rnorm;
+  st.xnorm = x.norm();
+  if (opt.verify_at_exit && status != Status::non_finite) {
+    op.apply(x, ws.q);
+    ++napps;
+    const double tr = detail::fused_sum(n, [&](Index i) {
+      const double t = bp[i] - qp[i] - d * xp[i];
+      return t * t;
+    });
+    if (!std::isfinite(tr))
+      return finish(Status::non_finite, "operator output is not finite at the exit residual check");
+    st.true_residual_norm = std::sqrt(tr);
+  }
+  finish(status, text);
+}
+
+/// CG with a caller-owned workspace (reused across solves).
+template <LinearOperator Op>
+SolveResult cg(const Op& op, ConstVectorRef b, const CgOptions& options, CgWorkspace& workspace) {
+  SolveResult result;
+  cg(op, b, options, workspace, result);
+  return result;
+}
+
+/// CG for (A + options.damping I) x = b.
+template <LinearOperator Op>
+SolveResult cg(const Op& op, ConstVectorRef b, const CgOptions& options = {}) {
+  CgWorkspace workspace;
+  return cg(op, b, options, workspace);
+}
+
+}  // namespace fisherkit::solvers
