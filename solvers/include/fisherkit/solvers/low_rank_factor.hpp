@@ -24,7 +24,9 @@ class DenseFactor {
   Eigen::Index rows() const { return j_->rows(); }
   Eigen::Index cols() const { return j_->cols(); }
   void multiply(ConstVectorRef v, VectorRef u) const { u.noalias() = (*j_) * v; }
-  void multiply_transpose(ConstVectorRef u, VectorRef v) const { v.noalias() = j_->transpose() * u; }
+  void multiply_transpose(ConstVectorRef u, VectorRef v) const {
+    v.noalias() = j_->transpose() * u;
+  }
   void gram(Matrix& g) const {
     g.setZero(j_->rows(), j_->rows());
     g.selfadjointView<Eigen::Lower>().rankUpdate(*j_);

@@ -342,7 +342,10 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     if (itn > 2) ul2 = (taul2 - etal2 * ul4 - veplnl2 * ul3) / gamal2;
     if (itn > 1) ul = (taul - etal * ul3 - veplnl * ul2) / gamal;
     const double xnorm_tmp = detail::norm3(xl2norm, ul2, ul);
-    likels = relresl >= relAresl;
+    // "Looks like least squares": the lagged ‖A r‖ test is ahead of the residual test. The
+    // residual is measured against ‖b‖ alone (the reference divides by ‖A‖ ‖x‖ + ‖b‖ too, which
+    // shrinks exactly when a near-null component makes x explode, hiding the LS character).
+    likels = relAresl < rnorm / rhs_norm;
     // A diagonal of L at rounding level relative to ‖A‖ means T_k is numerically singular: drop
     // the component (scale-invariant form of the reference's |γ| > eps test).
     const double gama_floor = eps * std::max(anorm, pnorm);

@@ -1,6 +1,7 @@
 #pragma once
 // The value every solver returns: x, a status, a human message and the statistics.
-// Numerical failure is a status; misuse (bad shapes, negative damping) throws std::invalid_argument.
+// Numerical failure is a status; misuse (bad shapes, negative damping) throws
+// std::invalid_argument.
 
 #include "fisherkit/solvers/linear_operator.hpp"
 
@@ -12,21 +13,21 @@
 namespace fisherkit::solvers {
 
 enum class Status {
-  zero_rhs,                 ///< b = 0: x = 0 after 0 iterations (MINRES-QLP flag 0)
-  eigenvector,              ///< b (and x) is an eigenvector of A + d I (flags -1 and 5)
-  solved_rtol,              ///< Ax = b to the requested rtol (flag 1); dense exact solves too
-  solved_eps,               ///< Ax = b to machine precision (flag 3)
-  least_squares_rtol,       ///< minimum-length least-squares solution to rtol (flag 2)
-  least_squares_eps,        ///< minimum-length least-squares solution to eps (flag 4)
-  xnorm_limit,              ///< ‖x‖ reached maxxnorm (flag 6)
-  acond_limit,              ///< the condition estimate reached Acondlim (flag 7)
-  max_iterations,           ///< iteration cap reached (flag 8)
-  singular,                 ///< the system appears exactly singular (flag 9; Gauss-Jordan pivot)
-  not_positive_definite,    ///< Cholesky met a non-positive pivot
-  nonpositive_curvature,    ///< CG met pᵀ(A + d I)p ≤ 0
-  breakdown,                ///< CG or Lanczos broke down before converging
-  user_stopped,             ///< the per-iteration callback asked to stop
-  non_finite,               ///< NaN or Inf in the matrix, the rhs or an operator's output
+  zero_rhs,               ///< b = 0: x = 0 after 0 iterations (MINRES-QLP flag 0)
+  eigenvector,            ///< b (and x) is an eigenvector of A + d I (flags -1 and 5)
+  solved_rtol,            ///< Ax = b to the requested rtol (flag 1); dense exact solves too
+  solved_eps,             ///< Ax = b to machine precision (flag 3)
+  least_squares_rtol,     ///< minimum-length least-squares solution to rtol (flag 2)
+  least_squares_eps,      ///< minimum-length least-squares solution to eps (flag 4)
+  xnorm_limit,            ///< ‖x‖ reached maxxnorm (flag 6)
+  acond_limit,            ///< the condition estimate reached Acondlim (flag 7)
+  max_iterations,         ///< iteration cap reached (flag 8)
+  singular,               ///< the system appears exactly singular (flag 9; Gauss-Jordan pivot)
+  not_positive_definite,  ///< Cholesky met a non-positive pivot
+  nonpositive_curvature,  ///< CG met pᵀ(A + d I)p ≤ 0
+  breakdown,              ///< CG or Lanczos broke down before converging
+  user_stopped,           ///< the per-iteration callback asked to stop
+  non_finite,             ///< NaN or Inf in the matrix, the rhs or an operator's output
 };
 
 constexpr std::string_view to_string(Status s) {
@@ -65,9 +66,9 @@ constexpr bool found_solution(Status s) {
 }
 
 struct SolveStats {
-  int iterations = 0;              ///< total iterations (MINRES + QLP for MINRES-QLP)
-  int minres_iterations = 0;       ///< MINRES-QLP only
-  int qlp_iterations = 0;          ///< MINRES-QLP only
+  int iterations = 0;         ///< total iterations (MINRES + QLP for MINRES-QLP)
+  int minres_iterations = 0;  ///< MINRES-QLP only
+  int qlp_iterations = 0;     ///< MINRES-QLP only
   std::int64_t operator_applications = 0;
   double rnorm = 0;                ///< ‖b − (A + dI) x‖ as the method estimates it
   double arnorm = 0;               ///< ‖(A + dI) r‖ (MINRES-QLP)
