@@ -262,8 +262,7 @@ void BM_EigenCgPerIteration(benchmark::State& state) {
 
 void SolveGrid(benchmark::internal::Benchmark* b) {
   b->ArgNames({"p", "damping_index"})->Unit(benchmark::kMillisecond);
-  for (long p : {450L, 4803L}) b->ArgsProduct({{p}, {0, 1, 2}});
-  b->ArgsProduct({{35716}, {1, 2}});  // d = 1e-3 there takes ~m iterations of a 146 MB operator
+  b->ArgsProduct({{450, 4803, 35716}, {0, 1, 2}});
 }
 
 void CostSizes(benchmark::internal::Benchmark* b) {

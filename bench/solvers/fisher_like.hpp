@@ -107,10 +107,11 @@ class ExactFisherStep {
   Matrix gram_;  // lower triangle of J Jᵀ
 };
 
-/// Angle (radians) between a computed step and the exact one.
+/// Angle (radians) between a computed step and the exact one; 2·atan2(‖â − b̂‖, ‖â + b̂‖) stays
+/// accurate for tiny angles, where acos of the cosine loses half the digits.
 inline double angle_between(ConstVectorRef a, ConstVectorRef b) {
-  const double c = a.dot(b) / (a.norm() * b.norm());
-  return std::acos(std::clamp(c, -1.0, 1.0));
+  const Vector ua = a / a.norm(), ub = b / b.norm();
+  return 2.0 * std::atan2((ua - ub).norm(), (ua + ub).norm());
 }
 
 }  // namespace fisherkit::bench
