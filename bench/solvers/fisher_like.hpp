@@ -10,7 +10,6 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -110,8 +109,14 @@ class ExactFisherStep {
 /// Angle (radians) between a computed step and the exact one; 2·atan2(‖â − b̂‖, ‖â + b̂‖) stays
 /// accurate for tiny angles, where acos of the cosine loses half the digits.
 inline double angle_between(ConstVectorRef a, ConstVectorRef b) {
-  const Vector ua = a / a.norm(), ub = b / b.norm();
-  return 2.0 * std::atan2((ua - ub).norm(), (ua + ub).norm());
+  const double ia = 1.0 / a.norm(), ib = 1.0 / b.norm();
+  double minus = 0, plus = 0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    const double u = a[i] * ia, v = b[i] * ib;
+    minus += (u - v) * (u - v);
+    plus += (u + v) * (u + v);
+  }
+  return 2.0 * std::atan2(std::sqrt(minus), std::sqrt(plus));
 }
 
 }  // namespace fisherkit::bench
