@@ -43,7 +43,7 @@ class DenseCholesky {
         message_ =
             "dense_cholesky: A + d I is not positive definite (a pivot is <= n * eps * "
             "max|A + d I| = " +
-            std::to_string(tol) + ")";
+            detail::format(tol) + ")";
       }
     }
     factor_seconds_ = clock.seconds();

@@ -136,9 +136,9 @@ class WoodburySolver {
     const double min_pivot = llt_.matrixLLT().diagonal().array().square().minCoeff();
     if (!(min_pivot > tol)) {
       return detail::failure(size(), Status::not_positive_definite,
-                             "woodbury: a pivot of s J Jᵀ + d I (" + std::to_string(min_pivot) +
+                             "woodbury: a pivot of s J Jᵀ + d I (" + detail::format(min_pivot) +
                                  ") is negligible against m * eps * max|K| = " +
-                                 std::to_string(tol) + " (m = " + std::to_string(m) + ")");
+                                 detail::format(tol) + " (m = " + std::to_string(m) + ")");
     }
     factored_damping_ = damping;
     return std::nullopt;

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -59,6 +60,13 @@ inline SolveResult zero_solution(Eigen::Index n) {
   r.message = "b = 0: x = 0";
   r.stats.true_residual_norm = 0;
   return r;
+}
+
+/// A double for a message: %.3g (std::to_string would print a tiny pivot as 0.000000).
+inline std::string format(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", v);
+  return buffer;
 }
 
 class Stopwatch {

@@ -1,0 +1,114 @@
+// Gauss-Jordan inversion with partial pivoting: the paper's "true inverse".
+#include "fisherkit/solvers/gauss_jordan.hpp"
+
+#include "exact_problems.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include <limits>
+#include <stdexcept>
+
+using namespace fisherkit::solvers;
+using namespace fisherkit::solvers::testing;
+
+namespace {
+
+class GaussJordanInverse : public ::testing::TestWithParam<int> {};
+
+TEST_P(GaussJordanInverse, MatchesTheLuInverseOfAGeneralMatrix) {
+  const int n = GetParam();
+  const Matrix a = random_matrix(n, n, 10 + n) + n * Matrix::Identity(n, n) * 0.1;
+  const auto r = gauss_jordan_inverse(a);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const Matrix reference = a.partialPivLu().inverse();
+  EXPECT_LE((r.inverse - reference).norm(), 1e-10 * reference.norm());
+  EXPECT_LE((r.inverse * a - Matrix::Identity(n, n)).norm(), 1e-10 * n);
+}
+
+// Sizes around the panel width exercise partial panels and several panels.
+INSTANTIATE_TEST_SUITE_P(Sizes, GaussJordanInverse,
+                         ::testing::Values(1, 2, 7, 63, 64, 65, 130, 200));
+
+TEST(GaussJordan, PivotsWhereAZeroDiagonalWouldStopNaiveElimination) {
+  Matrix a(3, 3);
+  a << 0, 1, 2, 1, 0, 3, 4, -3, 8;
+  const auto r = gauss_jordan_inverse(a);
+  ASSERT_TRUE(r.ok());
+  EXPECT_LE((r.inverse * a - Matrix::Identity(3, 3)).norm(), 1e-14);
+}
+
+TEST(GaussJordan, SolvesTheDampedSystemAndReturnsItsInverse) {
+  const Matrix j = random_matrix(20, 60, 3);
+  const Matrix a = fisher_matrix(j, 1.0 / 20, 0.0);
+  const Vector b = random_vector(60, 4);
+  Matrix inverse;
+  const auto r = gauss_jordan_solve(a, b, 1e-2, &inverse);
+  ASSERT_EQ(r.status, Status::solved_rtol) << r.message;
+  Matrix damped = a;
+  damped.diagonal().array() += 1e-2;
+  EXPECT_LE((damped * r.x - b).norm(), 1e-10 * b.norm());
+  EXPECT_LE((inverse * damped - Matrix::Identity(60, 60)).norm(), 1e-9);
+  EXPECT_EQ(r.stats.iterations, 1);
+  EXPECT_EQ(r.stats.operator_applications, 0);
+}
+
+TEST(GaussJordan, ReportsSingularForARankDeficientMatrix) {
+  const Matrix j = random_matrix(10, 40, 5);
+  const auto r = gauss_jordan_solve(j.transpose() * j, random_vector(40, 6));
+  EXPECT_EQ(r.status, Status::singular);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.message.find("singular"), std::string::npos);
+  EXPECT_FALSE(r.x.allFinite());  // never a plausible-looking garbage x
+}
+
+TEST(GaussJordan, ReportsSingularForTheZeroMatrixAndAnExactlyDependentRow) {
+  EXPECT_EQ(gauss_jordan_inverse(Matrix::Zero(3, 3)).status, Status::singular);
+  Matrix a(3, 3);
+  a << 1, 2, 3, 4, 5, 6, 7, 8, 9;
+  EXPECT_EQ(gauss_jordan_inverse(a).status, Status::singular);
+}
+
+TEST(GaussJordan, DampingMakesASingularMatrixInvertible) {
+  const Matrix j = random_matrix(10, 40, 5);
+  const auto r = gauss_jordan_solve(j.transpose() * j / 10.0, random_vector(40, 6), 1e-3);
+  EXPECT_EQ(r.status, Status::solved_rtol);
+}
+
+TEST(GaussJordan, HandlesOneByOneSystems) {
+  EXPECT_DOUBLE_EQ(gauss_jordan_solve(Matrix::Constant(1, 1, 4.0), Vector::Constant(1, 2.0)).x[0],
+                   0.5);
+  EXPECT_DOUBLE_EQ(gauss_jordan_solve(Matrix::Constant(1, 1, -4.0), Vector::Constant(1, 2.0)).x[0],
+                   -0.5);
+  EXPECT_EQ(gauss_jordan_solve(Matrix::Zero(1, 1), Vector::Constant(1, 2.0)).status,
+            Status::singular);
+}
+
+TEST(GaussJordan, ZeroRightHandSideGivesZero) {
+  const auto r = gauss_jordan_solve(spd_with_condition(5, 10, 1), Vector::Zero(5));
+  EXPECT_EQ(r.status, Status::zero_rhs);
+  EXPECT_TRUE(r.x.isZero(0));
+}
+
+TEST(GaussJordan, NonFiniteInputIsAStatusNamingIt) {
+  Matrix a = spd_with_condition(4, 10, 1);
+  Vector b = Vector::Ones(4);
+  b[2] = std::numeric_limits<double>::infinity();
+  auto r = gauss_jordan_solve(a, b);
+  EXPECT_EQ(r.status, Status::non_finite);
+  EXPECT_NE(r.message.find("right-hand side"), std::string::npos);
+  a(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  r = gauss_jordan_solve(a, Vector::Ones(4));
+  EXPECT_EQ(r.status, Status::non_finite);
+  EXPECT_NE(r.message.find("matrix A"), std::string::npos);
+}
+
+TEST(GaussJordan, MisuseThrows) {
+  EXPECT_THROW(gauss_jordan_inverse(Matrix::Ones(2, 3)), std::invalid_argument);
+  EXPECT_THROW(gauss_jordan_solve(Matrix::Identity(2, 2), Vector::Ones(3)), std::invalid_argument);
+  EXPECT_THROW(gauss_jordan_solve(Matrix::Identity(2, 2), Vector::Ones(2), -1.0),
+               std::invalid_argument);
+}
+
+}  // namespace
