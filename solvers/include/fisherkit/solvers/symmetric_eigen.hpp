@@ -62,12 +62,14 @@ class SymmetricEigen {
   double lambda_min() const { return n_ > 0 ? eigenvalues()[0] : 0.0; }
   double lambda_max() const { return n_ > 0 ? eigenvalues()[n_ - 1] : 0.0; }
 
-  /// cond₂(A + d I) = max|λ_i + d| / min|λ_i + d| (infinity when singular).
+  /// cond₂(A + d I) = max|λ_i + d| / min|λ_i + d|; infinity when an eigenvalue is under the
+  /// rank cutoff (numerically singular).
   double condition_number(double damping = 0) const {
-    const Eigen::ArrayXd mu = (eigenvalues().array() + damping).abs();
     if (n_ == 0) return 1.0;
+    const Eigen::ArrayXd mu = (eigenvalues().array() + damping).abs();
     const double smallest = mu.minCoeff();
-    return smallest > 0 ? mu.maxCoeff() / smallest : std::numeric_limits<double>::infinity();
+    return smallest > cutoff(mu) ? mu.maxCoeff() / smallest
+                                 : std::numeric_limits<double>::infinity();
   }
 
   /// Number of eigenvalues of A + d I above the rank cutoff.
