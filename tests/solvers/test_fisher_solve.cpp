@@ -1,0 +1,213 @@
+// fisher_solve end to end: exit codes 0 / 1 / 2, outputs that round-trip, the summary's keys, and a
+// message on stderr for every kind of bad input.
+#include "fisherkit/solvers/matrix_market.hpp"
+
+#include "exact_problems.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace fisherkit::solvers;
+using namespace fisherkit::solvers::testing;
+using ::testing::HasSubstr;
+
+namespace {
+
+struct ToolRun {
+  int exit_code;
+  std::string stderr_text;
+};
+
+class FisherSolve : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("fisherkit_fisher_solve_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  static std::string golden(const std::string& c, const std::string& file) {
+    return kGoldenSolvers + c + "/" + file;
+  }
+
+  ToolRun run(const std::string& arguments) const {
+    const std::string err = path("stderr.txt");
+    const std::string command =
+        std::string(FISHERKIT_BIN_DIR) + "/fisher_solve " + arguments + " > /dev/null 2> " + err;
+    const int status = std::system(command.c_str());
+    std::ifstream in(err);
+    std::stringstream s;
+    s << in.rdbuf();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  }
+
+  std::string read(const std::string& file) const {
+    std::ifstream in(file);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(FisherSolve, SolvesAGoldenSystemWithEverySolverAndWritesARoundTrippingX) {
+  const std::string c = "c01_spd_well_n50";
+  const Vector xstar = read_matrix_market_vector(golden(c, "x.mtx"));
+  for (const char* solver : {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "eigen"}) {
+    SCOPED_TRACE(solver);
+    const auto r =
+        run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") + " --solver " +
+            solver + " --rtol 1e-12 --out " + path("x.mtx") + " --summary " + path("s.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    EXPECT_THAT(r.stderr_text, HasSubstr("solved_rtol"));
+    const Vector x = read_matrix_market_vector(path("x.mtx"));
+    EXPECT_LE(relative_error(x, xstar), 1e-9);
+    const std::string summary = read(path("s.json"));
+    for (const char* key :
+         {"\"solver\"", "\"status\"", "\"iterations\"", "\"operator_applications\"",
+          "\"residual_norm\"", "\"seconds\"", "\"message\""}) {
+      EXPECT_THAT(summary, HasSubstr(key));
+    }
+    EXPECT_THAT(summary, HasSubstr(std::string("\"solver\": \"") + solver + "\""));
+  }
+}
+
+TEST_F(FisherSolve, WritesTheSolutionWithRoundTripPrecision) {
+  const std::string c = "c01_spd_well_n50";
+  ASSERT_EQ(run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
+                " --solver cholesky --out " + path("x.mtx"))
+                .exit_code,
+            0);
+  const Vector x = read_matrix_market_vector(path("x.mtx"));
+  write_matrix_market_vector(path("y.mtx"), x);
+  EXPECT_EQ(read_matrix_market_vector(path("y.mtx")), x);
+  EXPECT_THAT(read(path("x.mtx")), HasSubstr("%%MatrixMarket matrix array real general"));
+}
+
+TEST_F(FisherSolve, WoodburyFromTheFactorWithDamping) {
+  const std::string c = "c02_fisher_damped";
+  const auto r = run("--factor " + golden(c, "J.mtx") + " --rhs " + golden(c, "b.mtx") +
+                     " --solver woodbury --damping 1e-4 --out " + path("x.mtx") + " --summary " +
+                     path("s.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_LE(relative_error(read_matrix_market_vector(path("x.mtx")),
+                           read_matrix_market_vector(golden(c, "x.mtx"))),
+            1e-8);
+  EXPECT_THAT(read(path("s.json")), HasSubstr("\"status\": \"solved_rtol\""));
+}
+
+TEST_F(FisherSolve, ASingularMatrixGivesExitOneAndNoX) {
+  const std::string c = "c03_fisher_singular_consistent";
+  for (const char* solver : {"cholesky", "gauss-jordan", "cholmod"}) {
+    SCOPED_TRACE(solver);
+    const auto r =
+        run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") + " --solver " +
+            solver + " --out " + path("x.mtx") + " --summary " + path("s.json"));
+    EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+    EXPECT_THAT(r.stderr_text, HasSubstr("no solution"));
+    EXPECT_FALSE(fs::exists(path("x.mtx")));
+    EXPECT_THAT(read(path("s.json")), HasSubstr("\"found_solution\": false"));
+  }
+}
+
+TEST_F(FisherSolve, TheMinimumLengthSolutionOfASingularSystemIsASolution) {
+  const std::string c = "c06_neumann_laplacian_n500";
+  const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
+                     " --solver eigen --out " + path("x.mtx"));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_LE(relative_error(read_matrix_market_vector(path("x.mtx")),
+                           read_matrix_market_vector(golden(c, "x.mtx"))),
+            1e-6);
+}
+
+TEST_F(FisherSolve, AnIterationCapGivesExitOne) {
+  const std::string c = "c06_neumann_laplacian_n500";
+  const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
+                     " --solver cg --maxit 3 --out " + path("x.mtx"));
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  EXPECT_THAT(r.stderr_text, HasSubstr("max_iterations"));
+}
+
+TEST_F(FisherSolve, AWarmStartWithTheExactSolutionNeedsNoIterations) {
+  const std::string c = "c01_spd_well_n50";
+  const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
+                     " --solver minres-qlp --rtol 1e-8 --x0 " + golden(c, "x.mtx") + " --out " +
+                     path("x.mtx") + " --summary " + path("s.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_THAT(read(path("s.json")), HasSubstr("\"iterations\": 0"));
+}
+
+TEST_F(FisherSolve, NanInTheMatrixIsBadInputWithExitTwo) {
+  const std::string c = "c10a_nan_in_A";
+  for (const char* solver : {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "eigen"}) {
+    SCOPED_TRACE(solver);
+    const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
+                       " --solver " + solver + " --out " + path("x.mtx"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.stderr_text, HasSubstr("bad input"));
+    EXPECT_FALSE(fs::exists(path("x.mtx")));
+  }
+}
+
+TEST_F(FisherSolve, BadOptionsAndFilesGiveExitTwoWithAMessage) {
+  const std::string a = golden("c01_spd_well_n50", "A.mtx");
+  const std::string b = golden("c01_spd_well_n50", "b.mtx");
+  const std::string out = " --out " + path("x.mtx");
+  {
+    std::ofstream(path("corrupt.mtx")) << "%%MatrixMarket matrix array real general\n50 1\n1.0\n";
+    std::ofstream(path("short.mtx")) << "%%MatrixMarket matrix array real general\n3 1\n1\n2\n3\n";
+  }
+  struct BadCase {
+    std::string arguments, message;
+  };
+  const BadCase cases[] = {
+      {"--matrix " + a + " --rhs " + b + " --solver lu" + out, "--solver"},
+      {"--matrix " + a + " --rhs " + b + out, "--solver"},
+      {"--matrix " + a + " --solver cg" + out, "--rhs"},
+      {"--matrix " + a + " --rhs " + b + " --solver cg", "--out"},
+      {"--matrix " + a + " --rhs " + b + " --solver cg --bogus 1" + out, "bogus"},
+      {"--matrix " + a + " --rhs " + b + " --solver cg --rtol -1" + out, "rtol"},
+      {"--matrix " + a + " --rhs " + b + " --solver cg --maxit 0" + out, "maxit"},
+      {"--matrix " + a + " --rhs " + b + " --solver cg --damping -1" + out, "--damping"},
+      {"--matrix " + a + " --rhs " + b + " --solver cg --damping abc" + out, "damping"},
+      {"--matrix " + path("missing.mtx") + " --rhs " + b + " --solver cg" + out, "missing.mtx"},
+      {"--matrix " + a + " --rhs " + path("corrupt.mtx") + " --solver cholesky" + out,
+       "corrupt.mtx"},
+      {"--matrix " + a + " --rhs " + path("short.mtx") + " --solver cholesky" + out, "expected 50"},
+      {"--rhs " + b + " --solver cholesky" + out, "exactly one of --matrix"},
+      {"--matrix " + a + " --rhs " + b + " --solver woodbury --damping 1" + out, "--factor"},
+      {"--factor " + golden("c02_fisher_damped", "J.mtx") + " --rhs " +
+           golden("c02_fisher_damped", "b.mtx") + " --solver woodbury" + out,
+       "--damping > 0"},
+      {"--matrix " + a + " --rhs " + b + " --solver cholesky --x0 " + b + out, "--x0"},
+      {"--matrix " + a + " --rhs " + b + " --solver cg --x0 " + path("short.mtx") + out,
+       "x0 has size"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.arguments);
+    const auto r = run(c.arguments);
+    EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+    EXPECT_THAT(r.stderr_text, HasSubstr(c.message));
+    EXPECT_FALSE(fs::exists(path("x.mtx")));
+  }
+}
+
+TEST_F(FisherSolve, HelpExitsZero) {
+  EXPECT_EQ(run("--help").exit_code, 0);
+}
+
+}  // namespace
