@@ -1,0 +1,108 @@
+#pragma once
+// The inversion study's summary and figures, computed only from what bench_inversion wrote into
+// its folder: per_update.csv, eigen.csv and (optionally) run.json.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fisherkit/analysis/gnuplot.hpp"
+
+namespace fisherkit::analysis {
+
+/// The methods in the order the tables and figures show them; methods not listed follow in the
+/// order of first appearance in per_update.csv.
+inline const std::vector<std::string> kInversionMethodOrder = {
+    "minres-qlp", "cg", "gauss-jordan", "cholesky", "cholmod", "woodbury"};
+
+/// One row of per_update.csv.
+struct UpdateRow {
+  std::int64_t update = 0;
+  std::int64_t episode = 0;
+  std::string method;
+  double step_norm = 0.0;
+  double angle_to_exact = 0.0;  ///< radians
+  double relative_residual = 0.0;
+  double iterations = 0.0;
+  double operator_applications = 0.0;
+  double seconds = 0.0;  ///< per solve
+};
+
+/// One row of eigen.csv.
+struct EigenRow {
+  std::int64_t update = 0;
+  double damping = 0.0;
+  double lambda_max_exact = 0.0;
+  double lambda_max_power = 0.0;
+  double lambda_max_lanczos = 0.0;
+  double lambda_max_paper = 0.0;
+  double power_operator_applications = 0.0;
+  double lanczos_operator_applications = 0.0;
+  double paper_operator_applications = 0.0;
+  double exact_step_norm = 0.0;  ///< norm of the reference (eigendecomposition) step
+};
+
+struct InversionData {
+  std::filesystem::path folder;
+  std::vector<UpdateRow> per_update;
+  std::vector<EigenRow> eigen;
+  nlohmann::ordered_json run;  ///< run.json as written, or null if the folder has none
+  /// Methods present, in kInversionMethodOrder first, then in order of appearance.
+  std::vector<std::string> methods() const;
+};
+
+/// Reads per_update.csv, eigen.csv (both required, with the columns of the bench_inversion
+/// contract; extra columns are ignored) and run.json (optional). InputError naming the file, line
+/// and column on anything missing or malformed, or an update listed twice in eigen.csv.
+InversionData read_inversion(const std::filesystem::path& folder);
+
+/// The summary as JSON (see summary.json in the README): for each method the Summary (count,
+/// non_finite, mean, min, q1, median, q3, max, iqr) of step_norm, angle_to_exact,
+/// relative_residual, iterations, operator_applications, seconds and of step_norm /
+/// exact_step_norm, its median time divided by Gauss-Jordan's median time and the inverse
+/// (speed-up), and the Summary of the per-update time ratio; the Summary of damping,
+/// lambda_max_exact and damping / lambda_max_exact with the fraction of updates in [0.05, 0.10];
+/// for each λmax estimator (power, lanczos, paper) the Summary of its relative error
+/// |est − exact| / |exact|, the fractions within 1e-2 and 1e-6, and the Summary of its operator
+/// applications; the run's settings under "run".
+nlohmann::ordered_json inversion_summary(const InversionData& data);
+
+/// The summary as Markdown: a settings list, one table of the methods, one of λmax and damping.
+std::string inversion_markdown(const nlohmann::ordered_json& summary);
+
+/// Writes into `out_dir` the data file inversion.dat and the scripts inversion.gp and
+/// lambda_max_estimators.gp (with lambda_max_estimators.dat), then runs gnuplot on both:
+/// inversion.png/.svg (2×2 panels: step norms, angles to the exact step (log), seconds per solve
+/// (log), λmax with the damping, against the update, raw values as dots and `window`-update moving
+/// averages as lines) and lambda_max_estimators.png/.svg (relative error of each estimator, log).
+/// Returns the files written. PlotError if gnuplot fails.
+std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& data,
+                                                          const std::filesystem::path& out_dir,
+                                                          const GnuplotOptions& gnuplot = {},
+                                                          std::size_t window = 100);
+
+struct InversionOptions {
+  /// Where summary.json, summary.md and the figures go; empty means the input folder itself.
+  std::filesystem::path out_dir;
+  bool figures = true;  ///< false: tables only, gnuplot is not needed
+  GnuplotOptions gnuplot;
+  std::size_t moving_average_window = 100;
+};
+
+struct InversionReport {
+  nlohmann::ordered_json summary;
+  std::string markdown;
+  std::vector<std::filesystem::path> written;  ///< every file written, in order
+};
+
+/// Everything at once, as bench_inversion does at its end and `analyze inversion` does: reads the
+/// folder, writes summary.json and summary.md (each atomically: an old file is replaced only by a
+/// complete new one), then the figures. Bad input is detected before anything is written
+/// (InputError); a gnuplot failure (PlotError) leaves the tables in place.
+InversionReport summarize_inversion(const std::filesystem::path& folder,
+                                    const InversionOptions& options = {});
+
+}  // namespace fisherkit::analysis

@@ -1,0 +1,113 @@
+#pragma once
+// Learning results from one or more `ngdqn train` run folders (config.json, episodes.csv and, once
+// a run has finished, summary.json): best 100-episode averages, their spread across seeds per
+// (env, preset), training curves and the paper's Figure 2 box plots.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fisherkit/analysis/gnuplot.hpp"
+#include "fisherkit/analysis/statistics.hpp"
+
+namespace fisherkit::analysis {
+
+/// Presets in the order tables and figures show them; others follow alphabetically.
+inline const std::vector<std::string> kPresetOrder = {"ngdqn-minresqlp", "ngdqn-cg", "dqn",
+                                                      "dqn-target"};
+
+struct RunData {
+  std::filesystem::path folder;
+  std::string preset;
+  std::string env;
+  nlohmann::ordered_json seed;  ///< config.json's "seed" as written (normally an integer)
+  nlohmann::ordered_json config;
+  std::vector<std::int64_t> episode;
+  std::vector<double> steps;
+  std::vector<double> returns;
+  std::vector<double> solve_seconds;
+  std::vector<double> wall_seconds;
+  nlohmann::ordered_json summary;  ///< summary.json, or null if the run has not written it
+  /// A readable label: the folder's name.
+  std::string label() const;
+};
+
+/// Reads one run folder. InputError naming the file (and line/column) if config.json or
+/// episodes.csv is missing or malformed, config.json lacks "preset", "env" or "seed", or a
+/// return is not finite. summary.json is optional.
+RunData read_run(const std::filesystem::path& folder);
+
+struct RunResult {
+  std::string label;
+  std::string env;
+  std::string preset;
+  nlohmann::ordered_json seed;
+  std::size_t episodes = 0;
+  double total_steps = 0.0;
+  /// Recomputed from episodes.csv with Gym's rule; empty if fewer than `window` episodes.
+  std::optional<double> best_average;
+  /// summary.json's best_100_episode_average, if present.
+  std::optional<double> reported_best_average;
+  /// False when both exist and differ by more than 1e-9 (relative to max(1, |value|)).
+  bool reported_agrees = true;
+  double mean_solve_seconds = 0.0;     ///< mean over episodes of the per-episode average solve time
+  std::optional<double> wall_seconds;  ///< summary.json's wall_seconds, if present
+};
+
+struct GroupResult {
+  std::string env;
+  std::string preset;
+  std::size_t runs = 0;         ///< runs in the group
+  std::size_t scored_runs = 0;  ///< runs with at least `window` episodes
+  Summary best_average;         ///< over the scored runs (mean, median, q1, q3, ...)
+};
+
+struct RunsAnalysis {
+  std::vector<RunResult> runs;      ///< in input order
+  std::vector<GroupResult> groups;  ///< by env (alphabetical), then preset (kPresetOrder)
+};
+
+RunsAnalysis analyze_runs(const std::vector<RunData>& runs, std::size_t window = 100);
+
+nlohmann::ordered_json runs_summary_json(const RunsAnalysis& analysis, std::size_t window = 100);
+/// runs.csv: label,env,preset,seed,episodes,total_steps,best_average,reported_best_average,
+/// reported_agrees,mean_solve_seconds,wall_seconds
+std::string runs_csv(const RunsAnalysis& analysis);
+/// groups.csv: env,preset,runs,scored_runs,mean,median,q1,q3,iqr,min,max
+std::string groups_csv(const RunsAnalysis& analysis);
+std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window = 100);
+
+/// Writes training_curves.dat/.gp (one panel per env: per preset the mean over seeds of the runs'
+/// `window`-episode moving averages with a band from Q1 to Q3), training_runs.dat/.gp (each run's
+/// moving average) and best100_boxplot.dat/.gp (one panel per env: a box per preset of the best
+/// averages, every run as a point, as in the paper's Figure 2) and runs gnuplot on each, making
+/// PNG and SVG. Returns the files written. PlotError if gnuplot fails.
+std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>& runs,
+                                                     const RunsAnalysis& analysis,
+                                                     const std::filesystem::path& out_dir,
+                                                     const GnuplotOptions& gnuplot = {},
+                                                     std::size_t window = 100);
+
+struct RunsOptions {
+  std::filesystem::path out_dir;  ///< required
+  bool figures = true;
+  GnuplotOptions gnuplot;
+  std::size_t window = 100;  ///< the scoring and moving-average window (Gym: 100)
+};
+
+struct RunsReport {
+  RunsAnalysis analysis;
+  nlohmann::ordered_json summary;
+  std::vector<std::filesystem::path> written;
+};
+
+/// Reads every folder (all before writing anything: InputError on the first bad one), writes
+/// runs.csv, groups.csv, summary.md and summary.json into out_dir (atomically), then the figures.
+RunsReport summarize_runs(const std::vector<std::filesystem::path>& folders,
+                          const RunsOptions& options);
+
+}  // namespace fisherkit::analysis

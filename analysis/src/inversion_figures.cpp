@@ -1,0 +1,265 @@
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "fisherkit/analysis/inversion.hpp"
+#include "fisherkit/analysis/output.hpp"
+#include "fisherkit/analysis/statistics.hpp"
+#include "plot_style.hpp"
+
+namespace fisherkit::analysis {
+namespace {
+
+using detail::faint;
+
+using detail::solid;
+
+// Log axes cannot show 0; an exact method can agree with the reference to the last bit.
+constexpr double kLogFloor = 1e-17;
+
+double floored(double v) {
+  return std::isfinite(v) ? std::max(v, kLogFloor) : v;
+}
+double positive_or_nan(double v) {
+  return v > 0.0 ? v : std::nan("");
+}
+
+// A table of columns aligned on the sorted list of updates, written with a header line that the
+// gnuplot scripts address by name.
+class Table {
+ public:
+  explicit Table(std::vector<std::int64_t> updates) : updates_(std::move(updates)) {
+    for (std::size_t i = 0; i < updates_.size(); ++i) index_[updates_[i]] = i;
+  }
+  // Adds `name` (values at `at`) and `name_ma`, the moving average over the series' own points.
+  void add(const std::string& name, const std::vector<std::int64_t>& at,
+           const std::vector<double>& values, std::size_t window, bool with_average = true) {
+    std::vector<std::pair<std::int64_t, double>> points;
+    for (std::size_t i = 0; i < at.size(); ++i) points.emplace_back(at[i], values[i]);
+    std::stable_sort(points.begin(), points.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<double> ordered;
+    for (const auto& p : points) ordered.push_back(p.second);
+    put(name, points, ordered);
+    if (with_average) put(name + "_ma", points, moving_average(ordered, window));
+  }
+  std::string text() const {
+    std::string out = "update";
+    for (const auto& n : names_) {
+      out += ' ';
+      out += n;
+    }
+    out += "\n";
+    for (std::size_t r = 0; r < updates_.size(); ++r) {
+      out += std::to_string(updates_[r]);
+      for (const auto& c : columns_) {
+        out += ' ';
+        out += format_plot_value(c[r]);
+      }
+      out += "\n";
+    }
+    return out;
+  }
+
+ private:
+  void put(const std::string& name, const std::vector<std::pair<std::int64_t, double>>& points,
+           const std::vector<double>& values) {
+    std::vector<double> column(updates_.size(), std::nan(""));
+    for (std::size_t i = 0; i < points.size(); ++i) column[index_.at(points[i].first)] = values[i];
+    names_.push_back(name);
+    columns_.push_back(std::move(column));
+  }
+  std::vector<std::int64_t> updates_;
+  std::map<std::int64_t, std::size_t> index_;
+  std::vector<std::string> names_;
+  std::vector<std::vector<double>> columns_;
+};
+
+std::string figure_title(const InversionData& data) {
+  std::string title = "Inversion study";
+  const auto& run = data.run;
+  if (run.is_object()) {
+    if (run.contains("env") && run["env"].is_string())
+      title += ": " + run["env"].get<std::string>();
+    if (run.contains("stepper") && run["stepper"].is_string()) {
+      title += ", stepping with " + run["stepper"].get<std::string>();
+    }
+  }
+  return title + " (" + std::to_string(data.eigen.size()) + " updates)";
+}
+
+std::string inversion_script(const InversionData& data, const std::vector<std::string>& methods,
+                             std::size_t window) {
+  const std::string ma = std::to_string(window) + "-update moving average";
+  std::string s;
+  s += "  set datafile columnheaders\n";
+  s += "  set datafile missing NaN\n";
+  s += "  set multiplot layout 2,2 title " +
+       gnuplot_string(figure_title(data) + "; dots: raw, lines: " + ma) + " font \",14\"\n";
+  s += "  set grid\n  set xlabel \"update\"\n  set key top right font \",10\" spacing 0.9\n";
+  const auto panel = [&](const std::string& title, const std::string& ylabel, bool log,
+                         const std::string& suffix, bool with_exact) {
+    s += "  set title " + gnuplot_string(title) + "\n";
+    s += "  set ylabel " + gnuplot_string(ylabel) + "\n";
+    s += log ? "  set logscale y\n  set format y \"10^{%L}\"\n"
+             : "  unset logscale y\n  set format y \"%g\"\n";
+    std::string plot = "  plot \\\n";
+    std::string lines;
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+      const std::string col = methods[i] + "_" + suffix;
+      plot += "    'inversion.dat' using \"update\":\"" + col +
+              "\" with points pt 7 ps 0.25 lc rgb " + faint(i) + " notitle, \\\n";
+      lines += "    'inversion.dat' using \"update\":\"" + col + "_ma\" with lines lw 2 lc rgb " +
+               solid(i) + " title " + gnuplot_string(methods[i]) + ", \\\n";
+    }
+    if (with_exact) {
+      plot +=
+          "    'inversion.dat' using \"update\":\"exact_step_norm\" with points pt 7 ps 0.25 lc "
+          "rgb \"#b0000000\" notitle, \\\n";
+      lines +=
+          "    'inversion.dat' using \"update\":\"exact_step_norm_ma\" with lines lw 2 dt 2 lc "
+          "rgb \"black\" title \"exact (reference)\", \\\n";
+    }
+    s += plot + lines;
+    s.erase(s.size() - 4);  // the last ", \\\n"
+    s += "\n";
+  };
+  panel("(a) step norm ||x||", "||x||", false, "step_norm", true);
+  panel("(b) angle between each step and the exact step", "angle (rad; 0 drawn at 1e-17)", true,
+        "angle", false);
+  panel("(c) time per solve", "seconds", true, "seconds", false);
+  s += "  set title \"(d) largest eigenvalue of F and the damping\"\n";
+  s += "  set ylabel \"value\"\n  unset logscale y\n  set format y \"%g\"\n";
+  s +=
+      "  plot \\\n"
+      "    'inversion.dat' using \"update\":\"lambda_max_exact\" with points pt 7 ps 0.25 lc rgb "
+      "\"#b0000000\" notitle, \\\n"
+      "    'inversion.dat' using \"update\":\"lambda_max_paper\" with points pt 7 ps 0.25 lc rgb " +
+      faint(3) +
+      " notitle, \\\n"
+      "    'inversion.dat' using \"update\":\"lambda_max_exact_ma\" with lines lw 2 lc rgb "
+      "\"black\" title \"λ_{max} (exact)\", \\\n"
+      "    'inversion.dat' using \"update\":\"lambda_max_paper_ma\" with lines lw 2 lc rgb " +
+      solid(3) +
+      " title \"λ_{max} (paper, App. C)\", \\\n"
+      "    'inversion.dat' using \"update\":\"damping\" with lines lw 2 lc rgb " +
+      solid(0) + " title \"damping d\"\n";
+  s += "  unset multiplot\n";
+  return s;
+}
+
+std::string estimator_script(std::size_t updates) {
+  const std::vector<std::pair<std::string, std::string>> estimators = {
+      {"power", "power iteration"}, {"lanczos", "Lanczos"}, {"paper", "paper (App. C ascent)"}};
+  std::string s;
+  s += "  set datafile columnheaders\n  set datafile missing NaN\n";
+  s += "  set multiplot layout 1,2 title " +
+       gnuplot_string("λ_{max} estimators against the exact eigenvalue (" +
+                      std::to_string(updates) + " updates)") +
+       " font \",14\"\n";
+  s += "  set grid\n  set xlabel \"update\"\n  set logscale y\n  set format y \"10^{%L}\"\n";
+  s += "  set key top right font \",10\"\n";
+  s += "  set title \"(a) relative error |estimate - exact| / exact\"\n";
+  s += "  set ylabel \"relative error (0 drawn at 1e-17)\"\n";
+  s += "  plot \\\n";
+  for (std::size_t i = 0; i < estimators.size(); ++i) {
+    s += "    'lambda_max_estimators.dat' using \"update\":\"" + estimators[i].first +
+         "_relative_error\" with points pt 7 ps 0.4 lc rgb " + solid(i) + " title " +
+         gnuplot_string(estimators[i].second) + ", \\\n";
+  }
+  s += "    1e-2 with lines dt 2 lw 2 lc rgb \"black\" title \"1 %\"\n";
+  s += "  set title \"(b) operator applications per estimate\"\n";
+  s += "  set ylabel \"F·v products\"\n";
+  s += "  plot \\\n";
+  for (std::size_t i = 0; i < estimators.size(); ++i) {
+    s += "    'lambda_max_estimators.dat' using \"update\":\"" + estimators[i].first +
+         "_operator_applications\" with points pt 7 ps 0.4 lc rgb " + solid(i) + " title " +
+         gnuplot_string(estimators[i].second) + (i + 1 < estimators.size() ? ", \\\n" : "\n");
+  }
+  s += "  unset multiplot\n";
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& data,
+                                                          const std::filesystem::path& out_dir,
+                                                          const GnuplotOptions& gnuplot,
+                                                          std::size_t window) {
+  const auto methods = data.methods();
+  std::set<std::int64_t> update_set;
+  for (const auto& r : data.per_update) update_set.insert(r.update);
+  for (const auto& r : data.eigen) update_set.insert(r.update);
+  Table table(std::vector<std::int64_t>(update_set.begin(), update_set.end()));
+  for (const auto& method : methods) {
+    std::vector<std::int64_t> at;
+    std::vector<double> norm, angle, seconds;
+    for (const auto& r : data.per_update) {
+      if (r.method != method) continue;
+      at.push_back(r.update);
+      norm.push_back(r.step_norm);
+      angle.push_back(floored(r.angle_to_exact));
+      seconds.push_back(positive_or_nan(r.seconds));
+    }
+    table.add(method + "_step_norm", at, norm, window);
+    table.add(method + "_angle", at, angle, window);
+    table.add(method + "_seconds", at, seconds, window);
+  }
+  std::vector<std::int64_t> at;
+  std::vector<double> exact_norm, damping, lambda_exact, lambda_paper;
+  std::vector<double> power_error, lanczos_error, paper_error, power_ops, lanczos_ops, paper_ops;
+  const auto error = [](double estimate, double exact) {
+    return exact != 0.0 ? floored(std::fabs(estimate - exact) / std::fabs(exact)) : std::nan("");
+  };
+  for (const auto& r : data.eigen) {
+    at.push_back(r.update);
+    exact_norm.push_back(r.exact_step_norm);
+    damping.push_back(r.damping);
+    lambda_exact.push_back(r.lambda_max_exact);
+    lambda_paper.push_back(r.lambda_max_paper);
+    power_error.push_back(error(r.lambda_max_power, r.lambda_max_exact));
+    lanczos_error.push_back(error(r.lambda_max_lanczos, r.lambda_max_exact));
+    paper_error.push_back(error(r.lambda_max_paper, r.lambda_max_exact));
+    power_ops.push_back(positive_or_nan(r.power_operator_applications));
+    lanczos_ops.push_back(positive_or_nan(r.lanczos_operator_applications));
+    paper_ops.push_back(positive_or_nan(r.paper_operator_applications));
+  }
+  table.add("exact_step_norm", at, exact_norm, window);
+  table.add("damping", at, damping, window, false);
+  table.add("lambda_max_exact", at, lambda_exact, window);
+  table.add("lambda_max_paper", at, lambda_paper, window);
+
+  Table estimators(at.empty() ? std::vector<std::int64_t>{} : [&] {
+    std::vector<std::int64_t> sorted = at;
+    std::sort(sorted.begin(), sorted.end());
+    return sorted;
+  }());
+  estimators.add("power_relative_error", at, power_error, window, false);
+  estimators.add("lanczos_relative_error", at, lanczos_error, window, false);
+  estimators.add("paper_relative_error", at, paper_error, window, false);
+  estimators.add("power_operator_applications", at, power_ops, window, false);
+  estimators.add("lanczos_operator_applications", at, lanczos_ops, window, false);
+  estimators.add("paper_operator_applications", at, paper_ops, window, false);
+
+  std::vector<std::filesystem::path> written;
+  const auto write = [&](const std::string& name, const std::string& content) {
+    write_text_file(out_dir / name, content);
+    written.push_back(out_dir / name);
+  };
+  write("inversion.dat", table.text());
+  write("inversion.gp",
+        wrap_png_and_svg("inversion", inversion_script(data, methods, window), gnuplot));
+  write("lambda_max_estimators.dat", estimators.text());
+  write("lambda_max_estimators.gp",
+        wrap_png_and_svg("lambda_max_estimators", estimator_script(data.eigen.size()), gnuplot));
+  run_gnuplot(out_dir / "inversion.gp", gnuplot.executable);
+  written.push_back(out_dir / "inversion.png");
+  written.push_back(out_dir / "inversion.svg");
+  run_gnuplot(out_dir / "lambda_max_estimators.gp", gnuplot.executable);
+  written.push_back(out_dir / "lambda_max_estimators.png");
+  written.push_back(out_dir / "lambda_max_estimators.svg");
+  return written;
+}
+
+}  // namespace fisherkit::analysis

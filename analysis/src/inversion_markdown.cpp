@@ -1,0 +1,94 @@
+#include <string>
+
+#include "fisherkit/analysis/inversion.hpp"
+#include "fisherkit/analysis/output.hpp"
+#include "json_helpers.hpp"
+
+namespace fisherkit::analysis {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using detail::number_of;
+
+std::string cell(const Json& stats, double scale = 1.0) {
+  if (!stats.is_object()) return "–";
+  return format_short(number_of(stats["median"]) * scale) + " [" +
+         format_short(number_of(stats["q1"]) * scale) + ", " +
+         format_short(number_of(stats["q3"]) * scale) + "]";
+}
+
+std::string percent(const Json& value) {
+  const double v = number_of(value);
+  return std::isfinite(v) ? format_short(100.0 * v) + " %" : "–";
+}
+
+void flatten(const Json& j, const std::string& prefix, std::string& out) {
+  if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) {
+      flatten(value, prefix.empty() ? key : prefix + "." + key, out);
+    }
+    return;
+  }
+  out += "- `" + prefix + "`: " + (j.is_string() ? j.get<std::string>() : j.dump()) + "\n";
+}
+
+}  // namespace
+
+std::string inversion_markdown(const Json& summary) {
+  std::string md = "## Inversion study\n\n";
+  if (summary.contains("run") && summary["run"].is_object() && !summary["run"].empty()) {
+    md += "Settings (run.json):\n\n";
+    flatten(summary["run"], "", md);
+    md += "\n";
+  }
+  const auto& source = summary["source"];
+  md += std::to_string(source["updates"].get<std::size_t>()) + " updates, " +
+        std::to_string(source["per_update_rows"].get<std::size_t>()) +
+        " solves. Each cell: median [Q1, Q3] over the updates.\n\n";
+  md +=
+      "| Method | step norm | step / exact step | angle to exact (rad) | relative residual | "
+      "iterations | operator applications | time per solve (ms) | time / Gauss-Jordan |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [method, m] : summary["methods"].items()) {
+    const double ratio = number_of(m["median_seconds_ratio_to_gauss_jordan"]);
+    std::string ratio_text = "–";
+    if (std::isfinite(ratio)) {
+      ratio_text = format_short(ratio);
+      const double speedup = number_of(m["speedup_over_gauss_jordan"]);
+      if (std::isfinite(speedup) && method != "gauss-jordan") {
+        ratio_text += " (" + format_short(speedup) + "× faster)";
+      }
+    }
+    md += "| " + method + " | " + cell(m["step_norm"]) + " | " +
+          cell(m["step_norm_ratio_to_exact"]) + " | " + cell(m["angle_to_exact"]) + " | " +
+          cell(m["relative_residual"]) + " | " + cell(m["iterations"]) + " | " +
+          cell(m["operator_applications"]) + " | " + cell(m["seconds"], 1e3) + " | " + ratio_text +
+          " |\n";
+  }
+  md += "\n| Quantity | median [Q1, Q3] | min | max |\n|---|---|---|---|\n";
+  const auto quantity = [&](const char* name, const Json& s) {
+    md += std::string("| ") + name + " | " + cell(s) + " | " + format_short(number_of(s["min"])) +
+          " | " + format_short(number_of(s["max"])) + " |\n";
+  };
+  quantity("damping", summary["damping"]);
+  quantity("λmax (exact)", summary["lambda_max_exact"]);
+  quantity("damping / λmax", summary["damping_over_lambda_max"]);
+  md += "\nDamping / λmax lies in [5 %, 10 %] on " +
+        percent(summary["damping_over_lambda_max"]["fraction_in_5_to_10_percent"]) +
+        " of the updates.\n\n";
+  md +=
+      "| λmax estimator | relative error: median | max | within 1e-2 | within 1e-6 | "
+      "operator applications |\n|---|---|---|---|---|---|\n";
+  for (const auto& [name, e] : summary["lambda_max_estimators"].items()) {
+    md += "| " + name + " | " + format_short(number_of(e["relative_error"]["median"])) + " | " +
+          format_short(number_of(e["relative_error"]["max"])) + " | " +
+          percent(e["fraction_within_1e-2"]) + " | " + percent(e["fraction_within_1e-6"]) + " | " +
+          cell(e["operator_applications"]) + " |\n";
+  }
+  md += "\nQuantiles: " + summary["quantile_definition"].get<std::string>() +
+        ". Time ratio: the method's median time over Gauss-Jordan's median time in the same "
+        "run. Relative error: |estimate − exact| / exact.\n";
+  return md;
+}
+
+}  // namespace fisherkit::analysis

@@ -1,0 +1,117 @@
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <system_error>
+
+#include "fisherkit/analysis/csv.hpp"
+#include "fisherkit/analysis/errors.hpp"
+#include "fisherkit/analysis/inversion.hpp"
+
+namespace fisherkit::analysis {
+
+std::vector<std::string> InversionData::methods() const {
+  std::vector<std::string> present;
+  for (const auto& row : per_update) {
+    if (std::find(present.begin(), present.end(), row.method) == present.end()) {
+      present.push_back(row.method);
+    }
+  }
+  std::vector<std::string> ordered;
+  for (const auto& m : kInversionMethodOrder) {
+    if (std::find(present.begin(), present.end(), m) != present.end()) ordered.push_back(m);
+  }
+  for (const auto& m : present) {
+    if (std::find(ordered.begin(), ordered.end(), m) == ordered.end()) ordered.push_back(m);
+  }
+  return ordered;
+}
+
+InversionData read_inversion(const std::filesystem::path& folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) {
+    throw InputError(folder.string() + ": not a folder (expected a bench_inversion output folder)");
+  }
+  InversionData data;
+  data.folder = folder;
+
+  const auto per_update =
+      CsvTable::read(folder / "per_update.csv",
+                     {"update", "episode", "method", "step_norm", "angle_to_exact",
+                      "relative_residual", "iterations", "operator_applications", "seconds"});
+  const std::size_t c_update = per_update.column("update");
+  const std::size_t c_episode = per_update.column("episode");
+  const std::size_t c_method = per_update.column("method");
+  const std::size_t c_norm = per_update.column("step_norm");
+  const std::size_t c_angle = per_update.column("angle_to_exact");
+  const std::size_t c_residual = per_update.column("relative_residual");
+  const std::size_t c_iterations = per_update.column("iterations");
+  const std::size_t c_ops = per_update.column("operator_applications");
+  const std::size_t c_seconds = per_update.column("seconds");
+  for (std::size_t r = 0; r < per_update.rows(); ++r) {
+    UpdateRow row;
+    row.update = per_update.integer(r, c_update);
+    row.episode = per_update.integer(r, c_episode);
+    row.method = per_update.text(r, c_method);
+    if (row.method.empty()) {
+      throw InputError(per_update.file().string() + ":" + std::to_string(per_update.line(r)) +
+                       ": column 'method': empty field");
+    }
+    row.step_norm = per_update.number(r, c_norm);
+    row.angle_to_exact = per_update.number(r, c_angle);
+    row.relative_residual = per_update.number(r, c_residual);
+    row.iterations = per_update.number(r, c_iterations);
+    row.operator_applications = per_update.number(r, c_ops);
+    row.seconds = per_update.number(r, c_seconds);
+    data.per_update.push_back(std::move(row));
+  }
+
+  const auto eigen = CsvTable::read(
+      folder / "eigen.csv",
+      {"update", "damping", "lambda_max_exact", "lambda_max_power", "lambda_max_lanczos",
+       "lambda_max_paper", "power_operator_applications", "lanczos_operator_applications",
+       "paper_operator_applications", "exact_step_norm"});
+  const std::size_t e_update = eigen.column("update");
+  const std::size_t e_damping = eigen.column("damping");
+  const std::size_t e_exact = eigen.column("lambda_max_exact");
+  const std::size_t e_power = eigen.column("lambda_max_power");
+  const std::size_t e_lanczos = eigen.column("lambda_max_lanczos");
+  const std::size_t e_paper = eigen.column("lambda_max_paper");
+  const std::size_t e_power_ops = eigen.column("power_operator_applications");
+  const std::size_t e_lanczos_ops = eigen.column("lanczos_operator_applications");
+  const std::size_t e_paper_ops = eigen.column("paper_operator_applications");
+  const std::size_t e_step = eigen.column("exact_step_norm");
+  std::map<std::int64_t, std::size_t> seen;
+  for (std::size_t r = 0; r < eigen.rows(); ++r) {
+    EigenRow row;
+    row.update = eigen.integer(r, e_update);
+    if (const auto [it, fresh] = seen.emplace(row.update, eigen.line(r)); !fresh) {
+      throw InputError(eigen.file().string() + ":" + std::to_string(eigen.line(r)) + ": update " +
+                       std::to_string(row.update) + " already given on line " +
+                       std::to_string(it->second));
+    }
+    row.damping = eigen.number(r, e_damping);
+    row.lambda_max_exact = eigen.number(r, e_exact);
+    row.lambda_max_power = eigen.number(r, e_power);
+    row.lambda_max_lanczos = eigen.number(r, e_lanczos);
+    row.lambda_max_paper = eigen.number(r, e_paper);
+    row.power_operator_applications = eigen.number(r, e_power_ops);
+    row.lanczos_operator_applications = eigen.number(r, e_lanczos_ops);
+    row.paper_operator_applications = eigen.number(r, e_paper_ops);
+    row.exact_step_norm = eigen.number(r, e_step);
+    data.eigen.push_back(row);
+  }
+
+  const auto run_json = folder / "run.json";
+  if (std::filesystem::exists(run_json, ec)) {
+    std::ifstream in(run_json);
+    if (!in) throw InputError(run_json.string() + ": cannot be opened for reading");
+    try {
+      data.run = nlohmann::ordered_json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw InputError(run_json.string() + ": not valid JSON: " + e.what());
+    }
+  }
+  return data;
+}
+
+}  // namespace fisherkit::analysis

@@ -1,0 +1,133 @@
+#include <cmath>
+#include <map>
+
+#include "fisherkit/analysis/inversion.hpp"
+#include "fisherkit/analysis/statistics.hpp"
+#include "json_helpers.hpp"
+
+namespace fisherkit::analysis {
+namespace {
+
+using detail::number_or_null;
+using detail::to_json;
+using Json = nlohmann::ordered_json;
+
+constexpr double kDampingBandLow = 0.05;
+constexpr double kDampingBandHigh = 0.10;
+
+double relative_error(double estimate, double exact) {
+  if (!std::isfinite(estimate) || !std::isfinite(exact) || exact == 0.0) return std::nan("");
+  return std::fabs(estimate - exact) / std::fabs(exact);
+}
+
+Json estimator_json(const std::vector<EigenRow>& eigen, double EigenRow::*estimate,
+                    double EigenRow::*applications) {
+  std::vector<double> errors;
+  std::vector<double> ops;
+  for (const auto& row : eigen) {
+    errors.push_back(relative_error(row.*estimate, row.lambda_max_exact));
+    ops.push_back(row.*applications);
+  }
+  Json j;
+  j["relative_error"] = to_json(describe(errors));
+  j["fraction_within_1e-2"] = number_or_null(fraction_within(errors, 0.0, 1e-2));
+  j["fraction_within_1e-6"] = number_or_null(fraction_within(errors, 0.0, 1e-6));
+  j["operator_applications"] = to_json(describe(ops));
+  return j;
+}
+
+}  // namespace
+
+Json inversion_summary(const InversionData& data) {
+  Json summary;
+  const auto methods = data.methods();
+  std::map<std::int64_t, const EigenRow*> eigen_by_update;
+  for (const auto& row : data.eigen) eigen_by_update[row.update] = &row;
+  std::map<std::int64_t, double> gauss_jordan_seconds;
+  for (const auto& row : data.per_update) {
+    if (row.method == "gauss-jordan") gauss_jordan_seconds[row.update] = row.seconds;
+  }
+
+  summary["source"] = {{"folder", data.folder.string()},
+                       {"per_update_rows", data.per_update.size()},
+                       {"updates", data.eigen.size()},
+                       {"methods", methods}};
+  summary["quantile_definition"] = kQuantileDefinition;
+  summary["reference_step"] =
+      "exact_step_norm and angle_to_exact refer to the reference step bench_inversion solved "
+      "exactly (see run.json)";
+  summary["run"] = data.run;
+
+  double gauss_jordan_median = std::nan("");
+  if (!gauss_jordan_seconds.empty()) {
+    std::vector<double> gj;
+    for (const auto& [update, s] : gauss_jordan_seconds) gj.push_back(s);
+    gauss_jordan_median = describe(gj).median;
+  }
+
+  Json per_method = Json::object();
+  for (const auto& method : methods) {
+    std::vector<double> norm, angle, residual, iterations, ops, seconds, norm_ratio, time_ratio;
+    for (const auto& row : data.per_update) {
+      if (row.method != method) continue;
+      norm.push_back(row.step_norm);
+      angle.push_back(row.angle_to_exact);
+      residual.push_back(row.relative_residual);
+      iterations.push_back(row.iterations);
+      ops.push_back(row.operator_applications);
+      seconds.push_back(row.seconds);
+      if (const auto e = eigen_by_update.find(row.update); e != eigen_by_update.end()) {
+        const double exact = e->second->exact_step_norm;
+        norm_ratio.push_back(exact > 0.0 ? row.step_norm / exact : std::nan(""));
+      }
+      if (const auto g = gauss_jordan_seconds.find(row.update); g != gauss_jordan_seconds.end()) {
+        time_ratio.push_back(g->second > 0.0 ? row.seconds / g->second : std::nan(""));
+      }
+    }
+    Json m;
+    m["updates"] = norm.size();
+    m["step_norm"] = to_json(describe(norm));
+    m["angle_to_exact"] = to_json(describe(angle));
+    m["relative_residual"] = to_json(describe(residual));
+    m["iterations"] = to_json(describe(iterations));
+    m["operator_applications"] = to_json(describe(ops));
+    m["seconds"] = to_json(describe(seconds));
+    m["step_norm_ratio_to_exact"] = to_json(describe(norm_ratio));
+    const double median_seconds = describe(seconds).median;
+    const bool have_gj = std::isfinite(gauss_jordan_median) && gauss_jordan_median > 0.0;
+    // The headline ratio compares medians, as "CG's time vs Gauss-Jordan's"; the per-update
+    // ratios are kept too since both solves of an update share the same machine state.
+    m["median_seconds_ratio_to_gauss_jordan"] =
+        number_or_null(have_gj ? median_seconds / gauss_jordan_median : std::nan(""));
+    m["speedup_over_gauss_jordan"] = number_or_null(
+        have_gj && median_seconds > 0.0 ? gauss_jordan_median / median_seconds : std::nan(""));
+    m["per_update_seconds_ratio_to_gauss_jordan"] = to_json(describe(time_ratio));
+    per_method[method] = std::move(m);
+  }
+  summary["methods"] = std::move(per_method);
+
+  std::vector<double> damping, lambda_exact, ratio;
+  for (const auto& row : data.eigen) {
+    damping.push_back(row.damping);
+    lambda_exact.push_back(row.lambda_max_exact);
+    ratio.push_back(row.lambda_max_exact > 0.0 ? row.damping / row.lambda_max_exact : std::nan(""));
+  }
+  summary["damping"] = to_json(describe(damping));
+  summary["lambda_max_exact"] = to_json(describe(lambda_exact));
+  Json dr = to_json(describe(ratio));
+  dr["fraction_in_5_to_10_percent"] =
+      number_or_null(fraction_within(ratio, kDampingBandLow, kDampingBandHigh));
+  summary["damping_over_lambda_max"] = std::move(dr);
+
+  Json estimators;
+  estimators["power"] = estimator_json(data.eigen, &EigenRow::lambda_max_power,
+                                       &EigenRow::power_operator_applications);
+  estimators["lanczos"] = estimator_json(data.eigen, &EigenRow::lambda_max_lanczos,
+                                         &EigenRow::lanczos_operator_applications);
+  estimators["paper"] = estimator_json(data.eigen, &EigenRow::lambda_max_paper,
+                                       &EigenRow::paper_operator_applications);
+  summary["lambda_max_estimators"] = std::move(estimators);
+  return summary;
+}
+
+}  // namespace fisherkit::analysis
