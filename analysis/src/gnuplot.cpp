@@ -104,6 +104,10 @@ void run_gnuplot(const std::filesystem::path& script, const std::string& executa
 std::string gnuplot_string(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }

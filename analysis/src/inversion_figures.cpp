@@ -96,8 +96,9 @@ std::string inversion_script(const InversionData& data, const std::vector<std::s
   s += "  set datafile columnheaders\n";
   s += "  set datafile missing NaN\n";
   s += "  set multiplot layout 2,2 title " +
-       gnuplot_string(figure_title(data) + "; dots: raw, lines: " + ma) + " font \",14\"\n";
-  s += "  set grid\n  set xlabel \"update\"\n  set key top right font \",10\" spacing 0.9\n";
+       gnuplot_string(figure_title(data) + "; dots: raw, lines: " + ma + "\n") + " font \",14\"\n";
+  s += "  set grid\n  set xlabel \"update\"\n  set key outside top center horizontal samplen 2 "
+       "font \",10\"\n  set autoscale xfix\n";
   const auto panel = [&](const std::string& title, const std::string& ylabel, bool log,
                          const std::string& suffix, bool with_exact) {
     s += "  set title " + gnuplot_string(title) + "\n";
@@ -156,10 +157,10 @@ std::string estimator_script(std::size_t updates) {
   s += "  set datafile columnheaders\n  set datafile missing NaN\n";
   s += "  set multiplot layout 1,2 title " +
        gnuplot_string("λ_{max} estimators against the exact eigenvalue (" +
-                      std::to_string(updates) + " updates)") +
+                      std::to_string(updates) + " updates)\n") +
        " font \",14\"\n";
   s += "  set grid\n  set xlabel \"update\"\n  set logscale y\n  set format y \"10^{%L}\"\n";
-  s += "  set key top right font \",10\"\n";
+  s += "  set key outside top center horizontal samplen 2 font \",10\"\n  set autoscale xfix\n";
   s += "  set title \"(a) relative error |estimate - exact| / exact\"\n";
   s += "  set ylabel \"relative error (0 drawn at 1e-17)\"\n";
   s += "  plot \\\n";

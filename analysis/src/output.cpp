@@ -58,7 +58,12 @@ std::string format_short(double value) {
   if (std::isnan(value)) return "–";
   if (std::isinf(value)) return value > 0 ? "∞" : "−∞";
   char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  // Counts (steps, iterations) read better whole than as 1.105e+05.
+  if (value == std::floor(value) && std::fabs(value) < 1e15) {
+    std::snprintf(buffer, sizeof buffer, "%.0f", value);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  }
   return buffer;
 }
 

@@ -123,10 +123,11 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
   std::string s = "  set datafile missing NaN\n  set multiplot layout " + layout(envs.size()) +
                   " title " +
                   gnuplot_string("Training curves: mean over seeds of the " + w +
-                                 "-episode moving average, band from Q1 to Q3") +
+                                 "-episode moving average, band from Q1 to Q3\n") +
                   " font \",14\"\n";
   s += "  set grid\n  set xlabel \"episode\"\n  set ylabel \"return (" + w +
-       "-episode moving average)\"\n  set key bottom right font \",10\"\n";
+       "-episode moving average)\"\n  set key outside top center horizontal samplen 2 font "
+       "\",10\"\n  set autoscale xfix\n";
   s += "  set style fill transparent solid 0.25 noborder\n";
   for (const auto& env : envs) {
     s += "  set title " + gnuplot_string(env) + "\n  plot \\\n";
@@ -164,10 +165,11 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
   }
   write("training_runs.dat", per_run);
   s = "  set multiplot layout " + layout(envs.size()) + " title " +
-      gnuplot_string("Training runs: each run's " + w + "-episode moving average") +
+      gnuplot_string("Training runs: each run's " + w + "-episode moving average\n") +
       " font \",14\"\n";
   s += "  set grid\n  set xlabel \"episode\"\n  set ylabel \"return (" + w +
-       "-episode moving average)\"\n  set key bottom right font \",10\"\n";
+       "-episode moving average)\"\n  set key outside top center horizontal samplen 2 font "
+       "\",10\"\n  set autoscale xfix\n";
   for (const auto& env : envs) {
     s += "  set title " + gnuplot_string(env) + "\n  plot \\\n";
     std::vector<std::string> titled;
@@ -206,7 +208,7 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
   write("best100_boxplot.dat", boxes);
   s = "  set datafile missing NaN\n  set multiplot layout " + layout(envs.size()) + " title " +
       gnuplot_string("Best " + w +
-                     "-episode average per run (box: median and IQR, whiskers: 1.5 IQR)") +
+                     "-episode average per run (box: median and IQR, whiskers: 1.5 IQR)\n") +
       " font \",14\"\n";
   s += "  set grid ytics\n  set ylabel \"best " + w +
        "-episode average return\"\n  unset key\n  set style boxplot outliers pointtype 7\n"

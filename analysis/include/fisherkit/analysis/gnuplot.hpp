@@ -11,7 +11,7 @@ struct GnuplotOptions {
   std::string executable = "gnuplot";
   /// Image size in pixels for PNG and SVG.
   int width = 1600;
-  int height = 1000;
+  int height = 1100;
 };
 
 /// True if `executable` can be run (`gnuplot --version` succeeds).

@@ -15,7 +15,7 @@ void write_text_file(const std::filesystem::path& file, std::string_view content
 std::string format_double(double value);
 /// A double for gnuplot data files: `%.17g`, and "NaN" for non-finite values (gnuplot skips it).
 std::string format_plot_value(double value);
-/// A double for Markdown tables: `%.4g`, "–" for NaN.
+/// A double for Markdown tables: whole numbers in full, others `%.4g`; "–" for NaN.
 std::string format_short(double value);
 
 }  // namespace fisherkit::analysis

@@ -1,0 +1,274 @@
+#include "fisherkit/analysis/inversion.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "fisherkit/analysis/errors.hpp"
+#include "fisherkit/analysis/gnuplot.hpp"
+#include "fisherkit/analysis/statistics.hpp"
+#include "scratch_folder.hpp"
+
+namespace fa = fisherkit::analysis;
+using fa::testing::read_file;
+using fa::testing::ScratchFolder;
+using fa::testing::write_file;
+using ::testing::HasSubstr;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+const char* kPerUpdateHeader =
+    "update,episode,method,step_norm,angle_to_exact,relative_residual,iterations,"
+    "operator_applications,seconds\n";
+const char* kEigenHeader =
+    "update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,lambda_max_paper,"
+    "power_operator_applications,lanczos_operator_applications,paper_operator_applications,"
+    "exact_step_norm\n";
+
+// Four updates with hand-picked values (see the expectations below for what each implies).
+void write_study(const std::filesystem::path& dir) {
+  std::string per_update = kPerUpdateHeader;
+  const double gj_seconds[] = {0.04, 0.02, 0.03, 0.05};  // median 0.035
+  for (int u = 0; u < 4; ++u) {
+    const double exact = u + 1.0;
+    const auto row = [&](const std::string& method, double norm, double angle, double seconds,
+                         int iterations) {
+      per_update += std::to_string(u) + "," + std::to_string(u / 2) + "," + method + "," +
+                    std::to_string(norm) + "," + std::to_string(angle) + ",1e-5," +
+                    std::to_string(iterations) + "," + std::to_string(iterations) + "," +
+                    std::to_string(seconds) + "\n";
+    };
+    row("gauss-jordan", exact, 0.0, gj_seconds[u], 1);
+    row("cg", 0.9 * exact, 0.01 * (u + 1), 0.001 * (u + 1), 10 + u);
+    row("mystery", exact, 1e-9, 0.07, 1);
+  }
+  write_file(dir / "per_update.csv", per_update);
+  std::string eigen = kEigenHeader;
+  const double lambda[] = {60, 100, 120, 40};  // damping 6: ratios 0.1, 0.06, 0.05, 0.15
+  const double power_factor[] = {1.005, 1.005, 1.005, 1.02};
+  const double paper[] = {60 * 0.995, 100 * 0.995, 0.0, 40 * 0.995};
+  for (int u = 0; u < 4; ++u) {
+    char line[512];
+    std::snprintf(line, sizeof line, "%d,6,%.17g,%.17g,%.17g,%.17g,%d,30,5000,%d\n", u, lambda[u],
+                  lambda[u] * power_factor[u], lambda[u], paper[u], 10 * (u + 1), u + 1);
+    eigen += line;
+  }
+  write_file(dir / "eigen.csv", eigen);
+  write_file(
+      dir / "run.json",
+      R"({"env": "CartPole-v0", "stepper": "cg", "seed": 7, "machine": {"cpu": "test cpu"}})");
+}
+
+fa::InversionOptions tables_only(const std::filesystem::path& out = {}) {
+  fa::InversionOptions options;
+  options.out_dir = out;
+  options.figures = false;
+  return options;
+}
+
+std::string input_error(const std::filesystem::path& dir) {
+  try {
+    fa::read_inversion(dir);
+  } catch (const fa::InputError& e) {
+    return e.what();
+  }
+  return "no InputError";
+}
+
+}  // namespace
+
+TEST(InversionSummary, OrdersMethodsAsThePaperAndAppendsUnknownOnes) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  const auto data = fa::read_inversion(dir.path());
+  EXPECT_EQ(data.methods(), (std::vector<std::string>{"cg", "gauss-jordan", "mystery"}));
+  EXPECT_EQ(data.per_update.size(), 12u);
+  EXPECT_EQ(data.eigen.size(), 4u);
+}
+
+TEST(InversionSummary, GivesMediansQuartilesAndRatiosToGaussJordanAndTheExactStep) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  const Json s = fa::inversion_summary(fa::read_inversion(dir.path()));
+  const auto& cg = s["methods"]["cg"];
+  EXPECT_EQ(cg["updates"], 4);
+  EXPECT_NEAR(cg["angle_to_exact"]["median"].get<double>(), 0.025, 1e-12);
+  EXPECT_NEAR(cg["angle_to_exact"]["q1"].get<double>(), 0.0175, 1e-12);
+  EXPECT_NEAR(cg["angle_to_exact"]["q3"].get<double>(), 0.0325, 1e-12);
+  EXPECT_NEAR(cg["angle_to_exact"]["iqr"].get<double>(), 0.015, 1e-12);
+  EXPECT_NEAR(cg["iterations"]["median"].get<double>(), 11.5, 1e-12);
+  EXPECT_NEAR(cg["step_norm_ratio_to_exact"]["median"].get<double>(), 0.9, 1e-12);
+  EXPECT_NEAR(cg["seconds"]["median"].get<double>(), 0.0025, 1e-12);
+  // CG's median time 0.0025 s over Gauss-Jordan's 0.035 s.
+  EXPECT_NEAR(cg["median_seconds_ratio_to_gauss_jordan"].get<double>(), 0.0025 / 0.035, 1e-12);
+  EXPECT_NEAR(cg["speedup_over_gauss_jordan"].get<double>(), 14.0, 1e-9);
+  // Per update: 0.001/0.04, 0.002/0.02, 0.003/0.03, 0.004/0.05 -> median of .025,.1,.1,.08.
+  EXPECT_NEAR(cg["per_update_seconds_ratio_to_gauss_jordan"]["median"].get<double>(), 0.09, 1e-12);
+  EXPECT_NEAR(s["methods"]["gauss-jordan"]["median_seconds_ratio_to_gauss_jordan"].get<double>(),
+              1.0, 1e-15);
+  EXPECT_NEAR(s["methods"]["mystery"]["speedup_over_gauss_jordan"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(s["methods"]["gauss-jordan"]["step_norm_ratio_to_exact"]["max"].get<double>(), 1.0,
+              1e-12);
+  EXPECT_EQ(s["quantile_definition"], fa::kQuantileDefinition);
+}
+
+TEST(InversionSummary, GivesDampingOverLambdaMaxAndTheShareOfUpdatesInFiveToTenPercent) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  const Json s = fa::inversion_summary(fa::read_inversion(dir.path()));
+  const auto& r = s["damping_over_lambda_max"];
+  // 6/60, 6/100, 6/120, 6/40 = 0.1, 0.06, 0.05, 0.15: both ends of [5 %, 10 %] count.
+  EXPECT_NEAR(r["median"].get<double>(), 0.08, 1e-12);
+  EXPECT_NEAR(r["q1"].get<double>(), 0.0575, 1e-12);
+  EXPECT_NEAR(r["q3"].get<double>(), 0.1125, 1e-12);
+  EXPECT_DOUBLE_EQ(r["fraction_in_5_to_10_percent"].get<double>(), 0.75);
+  EXPECT_NEAR(s["lambda_max_exact"]["median"].get<double>(), 80.0, 1e-12);
+  EXPECT_NEAR(s["damping"]["median"].get<double>(), 6.0, 1e-12);
+}
+
+TEST(InversionSummary, GivesEachLambdaMaxEstimatorsRelativeErrorAndCost) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  const Json s = fa::inversion_summary(fa::read_inversion(dir.path()));
+  const auto& power = s["lambda_max_estimators"]["power"];
+  EXPECT_NEAR(power["relative_error"]["median"].get<double>(), 0.005, 1e-12);
+  EXPECT_NEAR(power["relative_error"]["max"].get<double>(), 0.02, 1e-12);
+  EXPECT_DOUBLE_EQ(power["fraction_within_1e-2"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(power["fraction_within_1e-6"].get<double>(), 0.0);
+  EXPECT_NEAR(power["operator_applications"]["median"].get<double>(), 25.0, 1e-12);
+  const auto& lanczos = s["lambda_max_estimators"]["lanczos"];
+  EXPECT_DOUBLE_EQ(lanczos["relative_error"]["max"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(lanczos["fraction_within_1e-6"].get<double>(), 1.0);
+  const auto& paper = s["lambda_max_estimators"]["paper"];
+  EXPECT_NEAR(paper["relative_error"]["max"].get<double>(), 1.0, 1e-12);  // the failed ascent
+  EXPECT_DOUBLE_EQ(paper["fraction_within_1e-2"].get<double>(), 0.75);
+}
+
+TEST(InversionSummary, CarriesRunJsonThroughIntoJsonAndMarkdown) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  const auto report = fa::summarize_inversion(dir.path(), tables_only());
+  EXPECT_EQ(report.summary["run"]["machine"]["cpu"], "test cpu");
+  EXPECT_EQ(report.summary["run"]["seed"], 7);
+  const Json on_disk = Json::parse(read_file(dir / "summary.json"));
+  EXPECT_EQ(on_disk, report.summary);
+  const std::string md = read_file(dir / "summary.md");
+  EXPECT_EQ(md, report.markdown);
+  EXPECT_THAT(md, HasSubstr("- `machine.cpu`: test cpu"));
+  EXPECT_THAT(md,
+              HasSubstr("| cg | 2.25 [1.575, 2.925] | 0.9 [0.9, 0.9] | 0.025 [0.0175, 0.0325]"));
+  EXPECT_THAT(md, HasSubstr("(14× faster)"));
+  EXPECT_THAT(md, HasSubstr("[5 %, 10 %] on 75 % of the updates"));
+  EXPECT_THAT(md, HasSubstr("Hyndman & Fan type 7"));
+}
+
+TEST(InversionSummary, WithoutRunJsonTheRunIsNull) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  std::filesystem::remove(dir / "run.json");
+  const Json s = fa::inversion_summary(fa::read_inversion(dir.path()));
+  EXPECT_TRUE(s["run"].is_null());
+}
+
+TEST(InversionSummary, WritesIntoAnotherFolderWhenAsked) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  const auto out = dir / "elsewhere";
+  fa::summarize_inversion(dir.path(), tables_only(out));
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.md"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+}
+
+TEST(InversionInput, NamesTheMissingFileOrColumnOrBadValue) {
+  ScratchFolder dir;
+  EXPECT_THAT(input_error(dir / "absent"), HasSubstr("absent: not a folder"));
+  EXPECT_THAT(input_error(dir.path()), HasSubstr("per_update.csv: no such file"));
+  write_study(dir.path());
+  std::filesystem::remove(dir / "eigen.csv");
+  EXPECT_THAT(input_error(dir.path()), HasSubstr("eigen.csv: no such file"));
+  write_study(dir.path());
+  write_file(dir / "eigen.csv", "update,damping\n0,6\n");
+  EXPECT_THAT(input_error(dir.path()), HasSubstr("eigen.csv: missing column 'lambda_max_exact'"));
+  write_study(dir.path());
+  auto text = read_file(dir / "per_update.csv");
+  text.replace(text.find("gauss-jordan,1.0"), 16, "gauss-jordan,one");
+  write_file(dir / "per_update.csv", text);
+  EXPECT_THAT(input_error(dir.path()), HasSubstr("per_update.csv:2: column 'step_norm': 'one"));
+  write_study(dir.path());
+  write_file(dir / "per_update.csv", std::string(kPerUpdateHeader) + "0,0,,1,0,0,1,1,0.1\n");
+  EXPECT_THAT(input_error(dir.path()), HasSubstr("per_update.csv:2: column 'method': empty field"));
+  write_study(dir.path());
+  write_file(dir / "eigen.csv",
+             std::string(kEigenHeader) + "0,6,1,1,1,1,1,1,1,1\n0,6,1,1,1,1,1,1,1,1\n");
+  EXPECT_THAT(input_error(dir.path()), HasSubstr("eigen.csv:3: update 0 already given on line 2"));
+  write_study(dir.path());
+  write_file(dir / "run.json", "{\"env\": ");
+  EXPECT_THAT(input_error(dir.path()), HasSubstr("run.json: not valid JSON"));
+}
+
+TEST(InversionInput, BadInputLeavesAnEarlierSummaryUntouched) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  write_file(dir / "summary.json", "earlier");
+  write_file(dir / "summary.md", "earlier");
+  write_file(dir / "eigen.csv", std::string(kEigenHeader) + "0,6,1,1\n");
+  EXPECT_THROW(fa::summarize_inversion(dir.path(), tables_only()), fa::InputError);
+  EXPECT_EQ(read_file(dir / "summary.json"), "earlier");
+  EXPECT_EQ(read_file(dir / "summary.md"), "earlier");
+}
+
+TEST(InversionFigures, DrawsPngAndSvgWithTheirDataAndScripts) {
+  ASSERT_TRUE(fa::gnuplot_available()) << "gnuplot (Debian gnuplot-nox) is a dependency";
+  ScratchFolder dir;
+  write_study(dir.path());
+  const auto report = fa::summarize_inversion(dir.path());
+  for (const char* stem : {"inversion", "lambda_max_estimators"}) {
+    for (const char* ext : {".dat", ".gp", ".png", ".svg"}) {
+      const auto file = dir / (std::string(stem) + ext);
+      ASSERT_TRUE(std::filesystem::exists(file)) << file;
+      EXPECT_GT(std::filesystem::file_size(file), 100u) << file;
+      EXPECT_NE(std::find(report.written.begin(), report.written.end(), file), report.written.end())
+          << file;
+    }
+    const std::string png = read_file(dir / (std::string(stem) + ".png"));
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << stem;
+    EXPECT_THAT(read_file(dir / (std::string(stem) + ".svg")), HasSubstr("<svg"));
+  }
+  // The data file's header names the columns the script plots.
+  const std::string dat = read_file(dir / "inversion.dat");
+  EXPECT_THAT(dat.substr(0, dat.find('\n')), HasSubstr("cg_angle_ma"));
+  EXPECT_THAT(read_file(dir / "inversion.gp"), HasSubstr("\"cg_angle_ma\""));
+}
+
+TEST(InversionFigures, AMissingGnuplotIsAPlotErrorAndTheTablesAreKept) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  fa::InversionOptions options;
+  options.gnuplot.executable = (dir / "no-such-gnuplot").string();
+  try {
+    fa::summarize_inversion(dir.path(), options);
+    FAIL() << "no PlotError";
+  } catch (const fa::PlotError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cannot run"));
+    EXPECT_THAT(e.what(), HasSubstr("inversion.gp"));
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.md"));
+}
+
+TEST(InversionFigures, AFailingGnuplotIsAPlotErrorWithItsStatus) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  fa::InversionOptions options;
+  options.gnuplot.executable = "false";
+  try {
+    fa::summarize_inversion(dir.path(), options);
+    FAIL() << "no PlotError";
+  } catch (const fa::PlotError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("exited with status 1"));
+  }
+}
