@@ -44,7 +44,11 @@ std::string inversion_markdown(const Json& summary) {
   const auto& source = summary["source"];
   md += std::to_string(source["updates"].get<std::size_t>()) + " updates, " +
         std::to_string(source["per_update_rows"].get<std::size_t>()) +
-        " solves. Each cell: median [Q1, Q3] over the updates.\n\n";
+        " solves. Each cell: median [Q1, Q3] over the updates.";
+  if (summary.contains("reference_step") && summary["reference_step"].is_string()) {
+    md += " Exact step: " + summary["reference_step"].get<std::string>() + ".";
+  }
+  md += "\n\n";
   md +=
       "| Method | step norm | step / exact step | angle to exact (rad) | relative residual | "
       "iterations | operator applications | time per solve (ms) | time / Gauss-Jordan |\n";

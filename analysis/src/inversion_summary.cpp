@@ -53,9 +53,11 @@ Json inversion_summary(const InversionData& data) {
                        {"updates", data.eigen.size()},
                        {"methods", methods}};
   summary["quantile_definition"] = kQuantileDefinition;
+  // bench_inversion names its reference in run.json; carry its words rather than guess them.
   summary["reference_step"] =
-      "exact_step_norm and angle_to_exact refer to the reference step bench_inversion solved "
-      "exactly (see run.json)";
+      data.run.is_object() && data.run.contains("reference_step")
+          ? data.run["reference_step"]
+          : Json("the exact reference step of bench_inversion (exact_step_norm, angle_to_exact)");
   summary["run"] = data.run;
 
   double gauss_jordan_median = std::nan("");

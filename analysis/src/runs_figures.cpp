@@ -129,6 +129,7 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
        "-episode moving average)\"\n  set key outside top center horizontal samplen 2 font "
        "\",10\"\n  set autoscale xfix\n";
   s += "  set style fill transparent solid 0.25 noborder\n";
+  s += "  set offsets 0, 0, graph 0.04, graph 0.04\n";
   for (const auto& env : envs) {
     s += "  set title " + gnuplot_string(env) + "\n  plot \\\n";
     std::string bands, lines;
@@ -170,6 +171,7 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
   s += "  set grid\n  set xlabel \"episode\"\n  set ylabel \"return (" + w +
        "-episode moving average)\"\n  set key outside top center horizontal samplen 2 font "
        "\",10\"\n  set autoscale xfix\n";
+  s += "  set offsets 0, 0, graph 0.04, graph 0.04\n";
   for (const auto& env : envs) {
     s += "  set title " + gnuplot_string(env) + "\n  plot \\\n";
     std::vector<std::string> titled;

@@ -38,16 +38,27 @@ RunsAnalysis analyze_runs(const std::vector<RunData>& runs, std::size_t window) 
     r.episodes = run.returns.size();
     for (double s : run.steps) r.total_steps += s;
     r.best_average = best_window_average(run.returns, window);
+    bool same_episodes = true;
     if (run.summary.is_object()) {
-      if (run.summary.contains("best_100_episode_average") &&
-          run.summary["best_100_episode_average"].is_number()) {
-        r.reported_best_average = run.summary["best_100_episode_average"].get<double>();
+      const auto& js = run.summary;
+      if (js.contains("best_100_episode_average") && js["best_100_episode_average"].is_number()) {
+        r.reported_best_average = js["best_100_episode_average"].get<double>();
       }
-      if (run.summary.contains("wall_seconds") && run.summary["wall_seconds"].is_number()) {
-        r.wall_seconds = run.summary["wall_seconds"].get<double>();
+      if (js.contains("wall_seconds") && js["wall_seconds"].is_number()) {
+        r.wall_seconds = js["wall_seconds"].get<double>();
+      }
+      if (js.contains("episodes") && js["episodes"].is_number()) {
+        same_episodes = js["episodes"].get<double>() == static_cast<double>(r.episodes);
       }
     }
-    if (r.best_average && r.reported_best_average) {
+    for (auto it = run.wall_seconds.rbegin(); it != run.wall_seconds.rend(); ++it) {
+      if (std::isfinite(*it)) {
+        r.wall_seconds = *it;
+        break;
+      }
+    }
+    if (r.best_average && r.reported_best_average && same_episodes) {
+      r.reported_compared = true;
       const double scale = std::max(1.0, std::fabs(*r.best_average));
       r.reported_agrees = std::fabs(*r.best_average - *r.reported_best_average) <= 1e-9 * scale;
     }
@@ -113,6 +124,7 @@ Json runs_summary_json(const RunsAnalysis& analysis, std::size_t window) {
     e["best_average"] = r.best_average ? Json(*r.best_average) : Json(nullptr);
     e["reported_best_average"] =
         r.reported_best_average ? Json(*r.reported_best_average) : Json(nullptr);
+    e["reported_compared"] = r.reported_compared;
     e["reported_agrees"] = r.reported_agrees;
     e["mean_solve_seconds"] = number_or_null(r.mean_solve_seconds);
     e["wall_seconds"] = r.wall_seconds ? Json(*r.wall_seconds) : Json(nullptr);
@@ -125,14 +137,14 @@ Json runs_summary_json(const RunsAnalysis& analysis, std::size_t window) {
 std::string runs_csv(const RunsAnalysis& analysis) {
   std::string out =
       "label,env,preset,seed,episodes,total_steps,best_average,reported_best_average,"
-      "reported_agrees,mean_solve_seconds,wall_seconds\n";
+      "reported_compared,reported_agrees,mean_solve_seconds,wall_seconds\n";
   for (const auto& r : analysis.runs) {
     out += r.label + "," + r.env + "," + r.preset + "," + seed_text(r.seed) + "," +
            std::to_string(r.episodes) + "," + format_double(r.total_steps) + "," +
            optional_number(r.best_average) + "," + optional_number(r.reported_best_average) + "," +
-           (r.reported_agrees ? "true" : "false") + "," +
-           (std::isfinite(r.mean_solve_seconds) ? format_double(r.mean_solve_seconds) : "") + "," +
-           optional_number(r.wall_seconds) + "\n";
+           (r.reported_compared ? "true" : "false") + "," + (r.reported_agrees ? "true" : "false") +
+           "," + (std::isfinite(r.mean_solve_seconds) ? format_double(r.mean_solve_seconds) : "") +
+           "," + optional_number(r.wall_seconds) + "\n";
   }
   return out;
 }
@@ -167,7 +179,9 @@ std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window) {
         " | summary.json | wall time (s) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : analysis.runs) {
     std::string reported = "–";
-    if (r.reported_best_average) {
+    if (r.reported_best_average && !r.reported_compared) {
+      reported = "not compared (other episode count)";
+    } else if (r.reported_best_average) {
       reported = r.reported_agrees ? "agrees"
                                    : "**differs: " + format_short(*r.reported_best_average) + "**";
     }

@@ -57,9 +57,9 @@ void write_study(const std::filesystem::path& dir) {
     eigen += line;
   }
   write_file(dir / "eigen.csv", eigen);
-  write_file(
-      dir / "run.json",
-      R"({"env": "CartPole-v0", "stepper": "cg", "seed": 7, "machine": {"cpu": "test cpu"}})");
+  write_file(dir / "run.json",
+             R"({"env": "CartPole-v0", "stepper": "cg", "seed": 7, "machine": {"cpu": "test cpu"},
+                 "reference_step": "eigendecomposition"})");
 }
 
 fa::InversionOptions tables_only(const std::filesystem::path& out = {}) {
@@ -158,6 +158,8 @@ TEST(InversionSummary, CarriesRunJsonThroughIntoJsonAndMarkdown) {
   const std::string md = read_file(dir / "summary.md");
   EXPECT_EQ(md, report.markdown);
   EXPECT_THAT(md, HasSubstr("- `machine.cpu`: test cpu"));
+  EXPECT_THAT(md, HasSubstr("Exact step: eigendecomposition."));
+  EXPECT_EQ(report.summary["reference_step"], "eigendecomposition");
   EXPECT_THAT(md,
               HasSubstr("| cg | 2.25 [1.575, 2.925] | 0.9 [0.9, 0.9] | 0.025 [0.0175, 0.0325]"));
   EXPECT_THAT(md, HasSubstr("(14× faster)"));

@@ -152,12 +152,33 @@ TEST(RunsSummary, CrossChecksTheBestAverageOfSummaryJson) {
   const auto off = write_run(dir.path(), "dqn", 2, 150, [](int i) { return double(i); });
   // Baselines' off-by-one (last window left out) would give 99.5.
   write_file(off / "summary.json", R"({"best_100_episode_average": 99.5})");
-  const auto analysis = fa::analyze_runs({fa::read_run(good), fa::read_run(off)});
+  // A live run's summary.json lags its episodes.csv: a different episode count is no mismatch.
+  const auto live = write_run(dir.path(), "dqn", 3, 150, [](int i) { return double(i); });
+  write_file(live / "summary.json", R"({"best_100_episode_average": 90.5, "episodes": 140})");
+  const auto analysis =
+      fa::analyze_runs({fa::read_run(good), fa::read_run(off), fa::read_run(live)});
+  EXPECT_TRUE(analysis.runs[0].reported_compared);
   EXPECT_TRUE(analysis.runs[0].reported_agrees);
-  EXPECT_DOUBLE_EQ(*analysis.runs[0].wall_seconds, 12.5);
+  EXPECT_TRUE(analysis.runs[1].reported_compared);
   EXPECT_FALSE(analysis.runs[1].reported_agrees);
   EXPECT_DOUBLE_EQ(*analysis.runs[1].reported_best_average, 99.5);
-  EXPECT_THAT(fa::runs_markdown(analysis), HasSubstr("**differs: 99.5**"));
+  EXPECT_FALSE(analysis.runs[2].reported_compared);
+  EXPECT_TRUE(analysis.runs[2].reported_agrees);
+  const std::string md = fa::runs_markdown(analysis);
+  EXPECT_THAT(md, HasSubstr("**differs: 99.5**"));
+  EXPECT_THAT(md, HasSubstr("not compared"));
+}
+
+TEST(RunsSummary, WallTimeIsTheLastCumulativeWallSecondsOfEpisodesCsv) {
+  ScratchFolder dir;
+  // write_run's wall_seconds column is the episode number: 150 after the last episode.
+  const auto run = write_run(dir.path(), "dqn", 1, 150, [](int i) { return double(i); });
+  write_file(run / "summary.json", R"({"wall_seconds": 12.5})");
+  EXPECT_DOUBLE_EQ(*fa::analyze_runs({fa::read_run(run)}).runs[0].wall_seconds, 150.0);
+  write_file(run / "episodes.csv", "episode,steps,return\n1,10,5\n");
+  EXPECT_DOUBLE_EQ(*fa::analyze_runs({fa::read_run(run)}).runs[0].wall_seconds, 12.5);
+  std::filesystem::remove(run / "summary.json");
+  EXPECT_FALSE(fa::analyze_runs({fa::read_run(run)}).runs[0].wall_seconds.has_value());
 }
 
 TEST(RunsInput, NamesTheMissingOrMalformedFile) {

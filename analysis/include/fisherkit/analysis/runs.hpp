@@ -52,10 +52,15 @@ struct RunResult {
   std::optional<double> best_average;
   /// summary.json's best_100_episode_average, if present.
   std::optional<double> reported_best_average;
-  /// False when both exist and differ by more than 1e-9 (relative to max(1, |value|)).
+  /// True when summary.json's value was compared: both values exist and summary.json's
+  /// "episodes" (if given) equals the episodes in episodes.csv (a live run's summary.json lags).
+  bool reported_compared = false;
+  /// False when compared and different by more than 1e-9 (relative to max(1, |value|)).
   bool reported_agrees = true;
-  double mean_solve_seconds = 0.0;     ///< mean over episodes of the per-episode average solve time
-  std::optional<double> wall_seconds;  ///< summary.json's wall_seconds, if present
+  double mean_solve_seconds = 0.0;  ///< mean over episodes of the per-episode average solve time
+  /// The run's wall time: episodes.csv's last wall_seconds (cumulative since the run started),
+  /// else summary.json's wall_seconds, else empty.
+  std::optional<double> wall_seconds;
 };
 
 struct GroupResult {
@@ -75,7 +80,7 @@ RunsAnalysis analyze_runs(const std::vector<RunData>& runs, std::size_t window =
 
 nlohmann::ordered_json runs_summary_json(const RunsAnalysis& analysis, std::size_t window = 100);
 /// runs.csv: label,env,preset,seed,episodes,total_steps,best_average,reported_best_average,
-/// reported_agrees,mean_solve_seconds,wall_seconds
+/// reported_compared,reported_agrees,mean_solve_seconds,wall_seconds (empty field: no value)
 std::string runs_csv(const RunsAnalysis& analysis);
 /// groups.csv: env,preset,runs,scored_runs,mean,median,q1,q3,iqr,min,max
 std::string groups_csv(const RunsAnalysis& analysis);
