@@ -59,8 +59,10 @@ std::string inversion_markdown(const Json& summary) {
     if (std::isfinite(ratio)) {
       ratio_text = format_short(ratio);
       const double speedup = number_of(m["speedup_over_gauss_jordan"]);
-      if (std::isfinite(speedup) && method != "gauss-jordan") {
+      if (std::isfinite(speedup) && speedup >= 1.0 && method != "gauss-jordan") {
         ratio_text += " (" + format_short(speedup) + "× faster)";
+      } else if (std::isfinite(speedup) && speedup < 1.0) {
+        ratio_text += " (" + format_short(1.0 / speedup) + "× slower)";
       }
     }
     md += "| " + method + " | " + cell(m["step_norm"]) + " | " +

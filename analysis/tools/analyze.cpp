@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   runs->add_option("--out", runs_out, "output folder")->required();
   runs->add_flag("--no-figures", runs_no_figures, "tables only; gnuplot not needed");
   runs->add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
+  runs->add_option("--window", window, "scoring and moving-average window in episodes (Gym: 100)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);
@@ -76,6 +79,7 @@ int main(int argc, char** argv) {
       options.out_dir = runs_out;
       options.figures = !runs_no_figures;
       options.gnuplot.executable = gnuplot;
+      options.window = window;
       std::vector<std::filesystem::path> folders(run_dirs.begin(), run_dirs.end());
       const auto report = fa::summarize_runs(folders, options);
       for (const auto& r : report.analysis.runs) {
@@ -88,7 +92,7 @@ int main(int argc, char** argv) {
         }
       }
       list(report.written);
-      std::cout << fa::runs_markdown(report.analysis);
+      std::cout << fa::runs_markdown(report.analysis, window);
     }
   } catch (const fa::InputError& e) {
     std::cerr << "analyze: bad input: " << e.what() << "\n";

@@ -163,6 +163,7 @@ TEST(InversionSummary, CarriesRunJsonThroughIntoJsonAndMarkdown) {
   EXPECT_THAT(md,
               HasSubstr("| cg | 2.25 [1.575, 2.925] | 0.9 [0.9, 0.9] | 0.025 [0.0175, 0.0325]"));
   EXPECT_THAT(md, HasSubstr("(14× faster)"));
+  EXPECT_THAT(md, HasSubstr("| 2 (2× slower) |"));
   EXPECT_THAT(md, HasSubstr("[5 %, 10 %] on 75 % of the updates"));
   EXPECT_THAT(md, HasSubstr("Hyndman & Fan type 7"));
 }
