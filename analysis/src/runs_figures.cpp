@@ -225,8 +225,8 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
     s += "  set title " + gnuplot_string(env) + "\n";
     if (members.empty()) {
       s += "  set label 1 " + gnuplot_string("no run with " + w + " episodes") +
-           " at graph 0.5,0.5 center\n  set xtics ()\n  plot [0:1][0:1] 2 notitle\n"
-           "  unset label 1\n";
+           " at graph 0.5,0.5 center\n  unset xtics\n  unset ytics\n"
+           "  plot [0:1][0:1] 2 notitle\n  unset label 1\n  set xtics\n  set ytics\n";
       continue;
     }
     std::string tics;
