@@ -12,7 +12,7 @@ function(fisherkit_add_test)
     FISHERKIT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
     FISHERKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
 endfunction()
 
 foreach(dir solvers fisher envs agent bench analysis)
