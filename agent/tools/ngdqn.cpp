@@ -1,0 +1,332 @@
+// ngdqn: train NGDQN or the DQN baselines from the command line (see the README, "Training").
+//
+//   ngdqn train --preset P --env ID [--episodes E] [--seed S] --out DIR [--set key=value]...
+//               [--log-fisher FILE.h5 [--log-every K] [--log-episodes E]] [--checkpoint-every N]
+//   ngdqn train --resume DIR
+//   ngdqn presets
+//   ngdqn config --preset P --env ID [--set key=value]...
+//   ngdqn time-updates [--env ID] [--episodes E] [--seed S]
+//
+// Exit status: 0 done, 1 training fault (non-finite values; everything written so far stays
+// readable), 2 bad input (reported before anything runs).
+
+#include "fisherkit/agent/config.hpp"
+#include "fisherkit/agent/episode_log.hpp"
+#include "fisherkit/agent/fisher_log_recorder.hpp"
+#include "fisherkit/agent/progress.hpp"
+#include "fisherkit/agent/run_summary.hpp"
+#include "fisherkit/agent/trainer.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace fisherkit::agent;
+
+namespace {
+
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Options of a run folder that are not part of the training configuration (kept in run.json so
+// --resume continues with the same logging and checkpointing).
+struct RunOptions {
+  std::string log_fisher;
+  std::int64_t log_every = 1;
+  std::int64_t log_episodes = -1;
+  std::int64_t checkpoint_every = 0;
+};
+
+nlohmann::json to_json(const RunOptions& r) {
+  return {{"log_fisher", r.log_fisher},
+          {"log_every", r.log_every},
+          {"log_episodes", r.log_episodes},
+          {"checkpoint_every", r.checkpoint_every}};
+}
+
+RunOptions run_options_from(const nlohmann::json& j) {
+  RunOptions r;
+  r.log_fisher = j.at("log_fisher").get<std::string>();
+  r.log_every = j.at("log_every").get<std::int64_t>();
+  r.log_episodes = j.at("log_episodes").get<std::int64_t>();
+  r.checkpoint_every = j.at("checkpoint_every").get<std::int64_t>();
+  return r;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw BadInput("cannot read " + p.string());
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw BadInput(p.string() + ": " + e.what());
+  }
+}
+
+int progress_mode(const std::string& m) {
+  if (m == "auto") return -1;
+  if (m == "plain") return 0;
+  if (m == "bar") return 1;
+  return -2;  // none
+}
+
+std::string fmt(double v, const char* f = "%.1f") {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// Runs (or continues) the training of a run folder. Returns the exit status.
+int train_folder(const fs::path& dir, const Config& config, const RunOptions& run, bool resume,
+                 const std::string& progress) {
+  Trainer trainer(config);
+  const fs::path checkpoint = dir / "checkpoint.bin";
+  if (resume && fs::exists(checkpoint)) trainer.load_checkpoint(checkpoint.string());
+
+  if (!resume) {
+    write_json_file((dir / "config.json").string(), to_json(config));
+    write_json_file((dir / "run.json").string(), to_json(run));
+  }
+  // On resume the rows after the checkpoint came from the killed session: rewrite from the state.
+  EpisodeCsvWriter csv((dir / "episodes.csv").string(), trainer.history());
+
+  std::optional<FisherLogRecorder> recorder;
+  if (!run.log_fisher.empty()) {
+    recorder.emplace(run.log_fisher, trainer, FisherLogSchedule{run.log_every, run.log_episodes},
+                     resume ? trainer.updates() : -1);
+    trainer.set_update_observer([&recorder](const UpdateView& v) { (*recorder)(v); });
+  }
+
+  const int mode = progress_mode(progress);
+  std::optional<ProgressReporter> bar;
+  if (mode != -2) {
+    ProgressOptions po;
+    po.label = config.preset + " " + config.env;
+    po.terminal = mode;
+    bar.emplace(config.episodes, po);
+  }
+  auto status_text = [&](const EpisodeRecord& r) {
+    const auto best = trainer.best_100();
+    return "ep " + std::to_string(r.episode) + " return " + fmt(r.ret) + " best100 " +
+           (best ? fmt(*best, "%.2f") : std::string("-")) + " eps " + fmt(r.epsilon, "%.3f");
+  };
+  trainer.set_episode_observer([&](const EpisodeRecord& r) {
+    csv.append(r);
+    if (run.checkpoint_every > 0 && (r.episode + 1) % run.checkpoint_every == 0)
+      trainer.save_checkpoint(checkpoint.string());
+    if (bar) bar->update(r.episode + 1, status_text(r));
+  });
+
+  const fs::path summary = dir / "summary.json";
+  try {
+    while (trainer.episodes_done() < config.episodes) {
+      trainer.run_episode();
+      // A summary that is never more than a checkpoint interval stale, for runs that get killed.
+      if (run.checkpoint_every > 0 && trainer.episodes_done() % run.checkpoint_every == 0)
+        write_json_file(summary.string(), run_summary(trainer, "running"));
+    }
+  } catch (const TrainingFault& f) {
+    if (bar && !trainer.history().empty()) bar->finish(status_text(trainer.history().back()));
+    if (recorder) recorder->close();
+    write_json_file(summary.string(), run_summary(trainer, "fault", f.what()));
+    std::fprintf(stderr, "ngdqn: training stopped: %s\n", f.what());
+    return 1;
+  }
+  if (recorder) recorder->close();
+  if (bar && !trainer.history().empty()) bar->finish(status_text(trainer.history().back()));
+  const auto s = run_summary(trainer, "completed");
+  write_json_file(summary.string(), s);
+  std::fprintf(stderr, "ngdqn: %lld episodes, %lld steps, best 100-episode average %s, %.1f s\n",
+               static_cast<long long>(trainer.episodes_done()),
+               static_cast<long long>(trainer.total_steps()),
+               s["best_100_episode_average"].dump().c_str(), trainer.wall_seconds());
+  return 0;
+}
+
+Config resolve(const std::string& preset, const std::string& env,
+               const std::optional<std::int64_t>& episodes,
+               const std::optional<std::uint64_t>& seed,
+               const std::vector<std::string>& overrides) {
+  Config c = make_preset(preset, env);
+  if (episodes) c.episodes = static_cast<int>(*episodes);
+  if (seed) c.seed = *seed;
+  for (const auto& o : overrides) apply_override(c, o);
+  validate(c);
+  return c;
+}
+
+// Times NG and Adam updates in one process on the same environment and batch size.
+int time_updates(const std::string& env, int episodes, std::uint64_t seed) {
+  nlohmann::json out;
+  double ng_seconds = 0, adam_seconds = 0;
+  for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg", "dqn-target"}) {
+    Config c = make_preset(preset, env);
+    c.seed = seed;
+    c.episodes = episodes;
+    c.learning_starts = c.batch_size;  // both start updating as soon as a batch is stored
+    Trainer t(c);
+    t.run(episodes);
+    const auto timing = t.timing();
+    out[preset] = {{"updates", timing.updates},
+                   {"mean_update_seconds", timing.mean_update_seconds},
+                   {"mean_solve_seconds", timing.mean_solve_seconds},
+                   {"mean_solver_iterations", timing.mean_solver_iterations},
+                   {"batch_size", c.batch_size}};
+    if (std::string(preset) == "ngdqn-minresqlp") ng_seconds = timing.mean_update_seconds;
+    if (std::string(preset) == "dqn-target") adam_seconds = timing.mean_update_seconds;
+    out["ratio_" + std::string(preset) + "_over_adam"] = nullptr;
+  }
+  for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg"})
+    out["ratio_" + std::string(preset) + "_over_adam"] =
+        out[preset]["mean_update_seconds"].get<double>() / adam_seconds;
+  out.erase("ratio_dqn-target_over_adam");
+  (void)ng_seconds;
+  std::cout << out.dump(2) << '\n';
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ngdqn: Natural Gradient Deep Q-learning and the DQN baselines"};
+  app.require_subcommand(1);
+
+  auto* train = app.add_subcommand("train", "train into a run folder (or --resume one)");
+  std::string preset, env, out, resume, progress = "auto";
+  std::int64_t episodes_value = 0;
+  std::uint64_t seed_value = 0;
+  std::optional<std::int64_t> episodes;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> overrides;
+  RunOptions run;
+  bool force = false;
+  train->add_option("--preset", preset, "ngdqn-minresqlp, ngdqn-cg, dqn, dqn-target");
+  train->add_option("--env", env, "CartPole-v0, CartPole-v1, Acrobot-v1, LunarLander-v2");
+  auto* episodes_opt =
+      train->add_option("--episodes", episodes_value, "episodes to run (default: the preset's)");
+  auto* seed_opt = train->add_option("--seed", seed_value, "run seed (default 0)");
+  train->add_option("--out", out, "run folder (created)");
+  train->add_option("--set", overrides, "override a config field: key=value (repeatable)");
+  train->add_option("--log-fisher", run.log_fisher, "record Fisher snapshots to this HDF5 file");
+  train->add_option("--log-every", run.log_every, "log every K-th update (default 1)");
+  train->add_option("--log-episodes", run.log_episodes,
+                    "log only the first E episodes (default all)");
+  train->add_option("--checkpoint-every", run.checkpoint_every,
+                    "save DIR/checkpoint.bin every N episodes (default 0: never)");
+  train->add_option("--resume", resume, "continue the run in this folder from its last checkpoint");
+  train->add_option("--progress", progress, "auto, bar, plain or none (default auto)");
+  train->add_flag("--force", force, "write into a folder that already holds a run");
+
+  auto* presets = app.add_subcommand("presets", "list the presets and their environments");
+  auto* show = app.add_subcommand("config", "print the resolved configuration as JSON");
+  std::string show_preset, show_env;
+  std::vector<std::string> show_overrides;
+  std::int64_t show_episodes_value = 0;
+  std::uint64_t show_seed_value = 0;
+  show->add_option("--preset", show_preset)->required();
+  show->add_option("--env", show_env)->required();
+  auto* show_episodes_opt = show->add_option("--episodes", show_episodes_value);
+  auto* show_seed_opt = show->add_option("--seed", show_seed_value);
+  show->add_option("--set", show_overrides);
+
+  auto* timer = app.add_subcommand("time-updates",
+                                   "time NG (MINRES-QLP, CG) and Adam updates in one process");
+  std::string time_env = "CartPole-v0";
+  int time_episodes = 30;
+  std::uint64_t time_seed = 1;
+  timer->add_option("--env", time_env);
+  timer->add_option("--episodes", time_episodes);
+  timer->add_option("--seed", time_seed);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "ngdqn: %s\n", e.what());
+    return 2;
+  }
+  if (episodes_opt->count() > 0) episodes = episodes_value;
+  if (seed_opt->count() > 0) seed = seed_value;
+  std::optional<std::int64_t> show_episodes;
+  std::optional<std::uint64_t> show_seed;
+  if (show_episodes_opt->count() > 0) show_episodes = show_episodes_value;
+  if (show_seed_opt->count() > 0) show_seed = show_seed_value;
+
+  try {
+    if (presets->parsed()) {
+      for (const auto& p : preset_names()) {
+        std::printf("%s:", p.c_str());
+        for (const auto& e : preset_envs()) std::printf(" %s", e.c_str());
+        std::printf("\n");
+      }
+      return 0;
+    }
+    if (show->parsed()) {
+      std::cout << to_json(resolve(show_preset, show_env, show_episodes, show_seed, show_overrides))
+                       .dump(2)
+                << '\n';
+      return 0;
+    }
+    if (timer->parsed()) {
+      if (time_episodes < 1) throw BadInput("--episodes must be >= 1");
+      return time_updates(time_env, time_episodes, time_seed);
+    }
+
+    // train
+    if (progress_mode(progress) == -2 && progress != "none")
+      throw BadInput("--progress must be auto, bar, plain or none");
+    if (!resume.empty()) {
+      if (!preset.empty() || !env.empty() || episodes || seed || !overrides.empty() || !out.empty())
+        throw BadInput(
+            "--resume takes the configuration from the run folder: give no --preset, "
+            "--env, --episodes, --seed, --set or --out");
+      const fs::path dir(resume);
+      if (!fs::exists(dir / "config.json")) throw BadInput(dir.string() + " holds no config.json");
+      Config c;
+      RunOptions r;
+      try {
+        c = config_from_json(read_json(dir / "config.json"));
+        r = run_options_from(read_json(dir / "run.json"));
+      } catch (const nlohmann::json::exception& e) {
+        throw BadInput(dir.string() + ": " + e.what());
+      }
+      return train_folder(dir, c, r, true, progress);
+    }
+    if (preset.empty()) throw BadInput("train needs --preset (or --resume DIR)");
+    if (env.empty()) throw BadInput("train needs --env");
+    if (out.empty()) throw BadInput("train needs --out DIR");
+    if (run.log_every < 1) throw BadInput("--log-every must be >= 1");
+    if (run.log_episodes < -1 || run.log_episodes == 0)
+      throw BadInput("--log-episodes must be >= 1");
+    if (run.checkpoint_every < 0) throw BadInput("--checkpoint-every must be >= 0");
+    const Config config = resolve(preset, env, episodes, seed, overrides);
+    if (!run.log_fisher.empty() && config.algorithm != Algorithm::ngdqn)
+      throw BadInput("--log-fisher records natural-gradient solves: it needs an ngdqn preset");
+    { Trainer probe(config); }  // unknown or unsuitable environment: fail before writing anything
+    const fs::path dir(out);
+    if (fs::exists(dir / "episodes.csv") && !force)
+      throw BadInput(dir.string() + " already holds a run (use --force to overwrite, or --resume)");
+    fs::create_directories(dir);
+    fs::remove(dir / "checkpoint.bin");
+    if (!run.log_fisher.empty()) run.log_fisher = fs::absolute(run.log_fisher).string();
+    return train_folder(dir, config, run, false, progress);
+  } catch (const BadInput& e) {
+    std::fprintf(stderr, "ngdqn: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "ngdqn: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ngdqn: error: %s\n", e.what());
+    return 1;
+  }
+}

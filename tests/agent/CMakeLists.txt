@@ -1,0 +1,9 @@
+# Unit specifications of the agent's pieces in one executable (they share the link of
+# fisherkit::agent), the training loop in another, and the ngdqn command in a third.
+fisherkit_add_test(NAME agent_unit
+  SOURCES test_replay_memory.cpp test_exploration.cpp test_adam.cpp test_huber.cpp
+          test_damping.cpp test_config.cpp test_episode_log.cpp test_progress.cpp
+  LIBS fisherkit::agent)
+fisherkit_add_test(NAME agent_trainer SOURCES test_trainer.cpp LIBS fisherkit::agent)
+fisherkit_add_test(NAME agent_cli SOURCES test_ngdqn_cli.cpp LIBS fisherkit::agent)
+add_dependencies(agent_cli ngdqn)

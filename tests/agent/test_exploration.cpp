@@ -1,0 +1,77 @@
+#include "fisherkit/agent/exploration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+using fisherkit::agent::EpsilonSchedule;
+
+TEST(MultiplicativeDecay, PerStepMultipliesEveryStepDownToTheFloor) {
+  auto e = EpsilonSchedule::multiplicative(1.0, 0.995, 0.02, false);
+  EXPECT_DOUBLE_EQ(e.value(), 1.0);
+  e.on_step();
+  EXPECT_DOUBLE_EQ(e.value(), 0.995);
+  e.on_step();
+  EXPECT_DOUBLE_EQ(e.value(), 0.995 * 0.995);
+  e.on_episode_end();  // episode ends do not decay a per-step schedule
+  EXPECT_DOUBLE_EQ(e.value(), 0.995 * 0.995);
+  // 0.995^k < 0.02 first at k = 781 (ngdqn.md §5: "about 780 steps").
+  int k = 2;
+  while (e.value() > 0.02) {
+    e.on_step();
+    ++k;
+  }
+  EXPECT_EQ(k, static_cast<int>(std::ceil(std::log(0.02) / std::log(0.995))));
+  for (int i = 0; i < 100; ++i) e.on_step();
+  EXPECT_DOUBLE_EQ(e.value(), 0.02);
+}
+
+TEST(MultiplicativeDecay, PerEpisodeIgnoresSteps) {
+  auto e = EpsilonSchedule::multiplicative(1.0, 0.5, 0.2, true);
+  for (int i = 0; i < 10; ++i) e.on_step();
+  EXPECT_DOUBLE_EQ(e.value(), 1.0);
+  e.on_episode_end();
+  EXPECT_DOUBLE_EQ(e.value(), 0.5);
+  e.on_episode_end();
+  EXPECT_DOUBLE_EQ(e.value(), 0.25);
+  e.on_episode_end();
+  EXPECT_DOUBLE_EQ(e.value(), 0.2);
+}
+
+TEST(LinearSchedule, RampsLikeBaselinesAndStaysAtTheEnd) {
+  // Baselines: value(t) = 1 + min(t / T, 1) (0.02 − 1).
+  auto e = EpsilonSchedule::linear(1.0, 0.02, 100);
+  EXPECT_DOUBLE_EQ(e.value(), 1.0);
+  for (int t = 1; t <= 150; ++t) {
+    e.on_step();
+    const double expected = 1.0 + std::min(t / 100.0, 1.0) * (0.02 - 1.0);
+    ASSERT_NEAR(e.value(), expected, 1e-15) << "t = " << t;
+  }
+  e.on_episode_end();
+  EXPECT_DOUBLE_EQ(e.value(), 0.02);
+}
+
+TEST(EpsilonSchedule, SaveLoadContinuesIdentically) {
+  auto a = EpsilonSchedule::linear(1.0, 0.1, 50);
+  for (int i = 0; i < 20; ++i) a.on_step();
+  std::stringstream ss;
+  a.save(ss);
+  auto b = EpsilonSchedule::linear(1.0, 0.1, 50);
+  b.load(ss);
+  for (int i = 0; i < 40; ++i) {
+    a.on_step();
+    b.on_step();
+    ASSERT_EQ(a.value(), b.value());
+  }
+  auto other = EpsilonSchedule::multiplicative(1.0, 0.9, 0.1, false);
+  std::stringstream s2;
+  a.save(s2);
+  EXPECT_THROW(other.load(s2), std::runtime_error);
+}
+
+TEST(EpsilonSchedule, RejectsOutOfRangeParameters) {
+  EXPECT_THROW(EpsilonSchedule::multiplicative(1.5, 0.9, 0.1, false), std::invalid_argument);
+  EXPECT_THROW(EpsilonSchedule::multiplicative(1.0, 0.0, 0.1, false), std::invalid_argument);
+  EXPECT_THROW(EpsilonSchedule::linear(1.0, 0.1, 0), std::invalid_argument);
+}

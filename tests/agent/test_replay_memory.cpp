@@ -1,0 +1,158 @@
+#include "fisherkit/agent/replay_memory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <sstream>
+
+using fisherkit::agent::Batch;
+using fisherkit::agent::ReplayMemory;
+
+namespace {
+Eigen::VectorXd obs(double v) {
+  return Eigen::VectorXd::Constant(2, v);
+}
+
+void fill(ReplayMemory& m, int count) {
+  for (int i = 0; i < count; ++i) m.push(obs(i), i % 3, 10.0 * i, obs(i + 0.5), i % 4 == 0);
+}
+}  // namespace
+
+TEST(ReplayMemory, StoresTransitionsInOrderUntilFull) {
+  ReplayMemory m(5, 2);
+  fill(m, 3);
+  EXPECT_EQ(m.size(), 3);
+  EXPECT_EQ(m.next_index(), 3);
+  EXPECT_DOUBLE_EQ(m.state(1)[0], 1.0);
+  EXPECT_DOUBLE_EQ(m.next_state(1)[1], 1.5);
+  EXPECT_EQ(m.action(2), 2);
+  EXPECT_DOUBLE_EQ(m.reward(2), 20.0);
+  EXPECT_TRUE(m.terminal(0));
+  EXPECT_FALSE(m.terminal(1));
+}
+
+TEST(ReplayMemory, OverwritesTheOldestWhenFull) {
+  ReplayMemory m(4, 2);
+  fill(m, 6);  // transitions 4 and 5 overwrite slots 0 and 1
+  EXPECT_EQ(m.size(), 4);
+  EXPECT_EQ(m.next_index(), 2);
+  EXPECT_DOUBLE_EQ(m.state(0)[0], 4.0);
+  EXPECT_DOUBLE_EQ(m.state(1)[0], 5.0);
+  EXPECT_DOUBLE_EQ(m.state(2)[0], 2.0);
+}
+
+TEST(ReplayMemory, SamplingWithoutReplacementGivesDistinctIndices) {
+  ReplayMemory m(100, 2);
+  fill(m, 50);
+  std::mt19937_64 rng(7);
+  std::vector<int> idx;
+  for (int trial = 0; trial < 50; ++trial) {
+    m.sample_indices(50, false, rng, idx);
+    std::set<int> distinct(idx.begin(), idx.end());
+    EXPECT_EQ(distinct.size(), 50u);
+    EXPECT_EQ(*distinct.begin(), 0);
+    EXPECT_EQ(*distinct.rbegin(), 49);
+  }
+}
+
+TEST(ReplayMemory, SamplingWithReplacementRepeatsIndices) {
+  ReplayMemory m(100, 2);
+  fill(m, 10);
+  std::mt19937_64 rng(7);
+  std::vector<int> idx;
+  m.sample_indices(64, true, rng, idx);
+  std::set<int> distinct(idx.begin(), idx.end());
+  EXPECT_LT(distinct.size(), idx.size());
+  for (int i : idx) {
+    EXPECT_GE(i, 0);
+    EXPECT_LT(i, 10);
+  }
+}
+
+// Uniformity: every stored transition is drawn about equally often (chi-square-like bound).
+TEST(ReplayMemory, SamplingIsUniformOverTheStoredTransitions) {
+  for (bool replacement : {true, false}) {
+    ReplayMemory m(20, 2);
+    fill(m, 10);
+    std::mt19937_64 rng(11);
+    std::vector<int> counts(10, 0), idx;
+    const int rounds = 4000;
+    for (int r = 0; r < rounds; ++r) {
+      m.sample_indices(5, replacement, rng, idx);
+      for (int i : idx) ++counts[i];
+    }
+    const double expected = rounds * 5 / 10.0;
+    for (int c : counts) EXPECT_NEAR(c, expected, 0.1 * expected) << "replacement " << replacement;
+  }
+}
+
+TEST(ReplayMemory, GatherCopiesTheChosenTransitions) {
+  ReplayMemory m(10, 2);
+  fill(m, 6);
+  Batch b;
+  m.gather({5, 0, 5}, b);
+  ASSERT_EQ(b.size(), 3);
+  EXPECT_DOUBLE_EQ(b.states(0, 0), 5.0);
+  EXPECT_DOUBLE_EQ(b.next_states(1, 1), 0.5);
+  EXPECT_EQ(b.actions[0], 2);
+  EXPECT_DOUBLE_EQ(b.rewards[2], 50.0);
+  EXPECT_EQ(b.terminal[1], 1);
+  EXPECT_EQ(b.terminal[0], 0);
+}
+
+TEST(ReplayMemory, SameSeedSameSample) {
+  ReplayMemory m(100, 2);
+  fill(m, 80);
+  std::mt19937_64 a(3), b(3);
+  std::vector<int> ia, ib;
+  m.sample_indices(32, true, a, ia);
+  m.sample_indices(32, true, b, ib);
+  EXPECT_EQ(ia, ib);
+}
+
+TEST(ReplayMemory, SaveLoadRoundTripsExactly) {
+  ReplayMemory m(8, 2);
+  fill(m, 11);
+  std::stringstream ss;
+  m.save(ss);
+  ReplayMemory r(8, 2);
+  r.load(ss);
+  EXPECT_EQ(r.size(), m.size());
+  EXPECT_EQ(r.next_index(), m.next_index());
+  for (int i = 0; i < m.size(); ++i) {
+    EXPECT_EQ(r.state(i), m.state(i));
+    EXPECT_EQ(r.next_state(i), m.next_state(i));
+    EXPECT_EQ(r.action(i), m.action(i));
+    EXPECT_EQ(r.reward(i), m.reward(i));
+    EXPECT_EQ(r.terminal(i), m.terminal(i));
+  }
+}
+
+TEST(ReplayMemory, LoadRejectsAnotherShapeAndTruncation) {
+  ReplayMemory m(8, 2);
+  fill(m, 3);
+  std::stringstream ss;
+  m.save(ss);
+  ReplayMemory other(9, 2);
+  EXPECT_THROW(other.load(ss), std::runtime_error);
+  std::string bytes;
+  {
+    std::stringstream s2;
+    m.save(s2);
+    bytes = s2.str();
+  }
+  std::stringstream cut(bytes.substr(0, bytes.size() - 5));
+  ReplayMemory same(8, 2);
+  EXPECT_THROW(same.load(cut), std::runtime_error);
+}
+
+TEST(ReplayMemory, MisuseIsAnError) {
+  EXPECT_THROW(ReplayMemory(0, 2), std::invalid_argument);
+  ReplayMemory m(4, 2);
+  std::mt19937_64 rng(1);
+  std::vector<int> idx;
+  EXPECT_THROW(m.sample_indices(1, true, rng, idx), std::invalid_argument);  // empty
+  fill(m, 2);
+  EXPECT_THROW(m.sample_indices(3, false, rng, idx), std::invalid_argument);
+  EXPECT_THROW(m.push(Eigen::VectorXd::Zero(3), 0, 0, obs(0), false), std::invalid_argument);
+}

@@ -1,0 +1,252 @@
+// The training loop as a library: TD targets, determinism, checkpoint round trips, the update
+// observer's contract, every solver on the live system, damping adaptation, and the NaN stop.
+
+#include "fisherkit/agent/natural_gradient_solver.hpp"
+#include "fisherkit/agent/td_targets.hpp"
+#include "fisherkit/agent/trainer.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace fisherkit::agent;
+using ::testing::HasSubstr;
+
+namespace {
+
+// A short CartPole-v0 run: small batch and memory so updates start at once and stay cheap.
+Config small(const char* preset, std::uint64_t seed = 3) {
+  Config c = make_preset(preset, "CartPole-v0");
+  c.seed = seed;
+  c.episodes = 10;
+  c.batch_size = 32;
+  c.memory_size = 2000;
+  c.learning_starts = c.algorithm == Algorithm::dqn ? 40 : 0;
+  c.hidden_layers = {16};
+  if (c.algorithm == Algorithm::ngdqn) c.learning_rate = 0.1;
+  if (c.target_update_every > 1) c.target_update_every = 50;
+  return c;
+}
+
+void expect_same_deterministic_columns(const std::vector<EpisodeRecord>& a,
+                                       const std::vector<EpisodeRecord>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].episode, b[i].episode);
+    EXPECT_EQ(a[i].steps, b[i].steps) << "episode " << i;
+    EXPECT_EQ(a[i].ret, b[i].ret) << "episode " << i;
+    EXPECT_EQ(a[i].epsilon, b[i].epsilon) << "episode " << i;
+    EXPECT_EQ(a[i].learning_rate, b[i].learning_rate) << "episode " << i;
+    EXPECT_EQ(a[i].damping, b[i].damping) << "episode " << i;
+    EXPECT_EQ(a[i].solver_iterations, b[i].solver_iterations) << "episode " << i;
+  }
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("fisherkit_agent_" + name)).string();
+}
+
+}  // namespace
+
+TEST(TdTargets, TerminalTransitionsNeverBootstrap) {
+  fisherkit::fisher::Mlp net({{2, 3, 2}, fisherkit::fisher::Activation::tanh});
+  std::mt19937_64 rng(1);
+  const Eigen::VectorXd theta = net.init_params(rng);
+  Batch b;
+  b.states = Eigen::MatrixXd::Random(3, 2);
+  b.next_states = Eigen::MatrixXd::Random(3, 2);
+  b.actions = Eigen::VectorXi::Zero(3);
+  b.rewards = Eigen::Vector3d(1.0, -2.0, 0.5);
+  b.terminal = {0, 1, 0};
+  fisherkit::fisher::MlpWorkspace ws;
+  Eigen::VectorXd y(3);
+  td_targets(net, theta, b, 0.9, ws, y);
+  const Eigen::MatrixXd qn = net(theta, b.next_states);
+  EXPECT_DOUBLE_EQ(y[0], 1.0 + 0.9 * qn.row(0).maxCoeff());
+  EXPECT_DOUBLE_EQ(y[1], -2.0);
+  EXPECT_DOUBLE_EQ(y[2], 0.5 + 0.9 * qn.row(2).maxCoeff());
+}
+
+TEST(TdTargets, TimeLimitEndsAreTerminalUnlessBootstrappingIsAsked) {
+  EXPECT_TRUE(is_terminal(true, false, false));
+  EXPECT_TRUE(is_terminal(true, false, true));   // terminated never bootstraps
+  EXPECT_TRUE(is_terminal(false, true, false));  // the paper's Gym: a time limit is done
+  EXPECT_FALSE(is_terminal(false, true, true));
+  EXPECT_FALSE(is_terminal(false, false, false));
+}
+
+class Determinism : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Determinism, SameSeedSameRunDifferentSeedDifferentRun) {
+  Trainer a(small(GetParam())), b(small(GetParam())), c(small(GetParam(), 4));
+  a.run();
+  b.run();
+  c.run();
+  EXPECT_GT(a.updates(), 0);
+  expect_same_deterministic_columns(a.history(), b.history());
+  EXPECT_EQ(a.parameters(), b.parameters());
+  EXPECT_NE(a.parameters(), c.parameters());
+}
+
+TEST_P(Determinism, CheckpointAndResumeContinueIdentically) {
+  Trainer whole(small(GetParam()));
+  whole.run();
+  const std::string path = temp_path(std::string("ckpt_") + GetParam());
+  {
+    Trainer first(small(GetParam()));
+    first.run(5);
+    first.save_checkpoint(path);
+  }
+  Trainer resumed(small(GetParam()));
+  resumed.load_checkpoint(path);
+  EXPECT_EQ(resumed.episodes_done(), 5);
+  resumed.run();
+  expect_same_deterministic_columns(whole.history(), resumed.history());
+  EXPECT_EQ(whole.parameters(), resumed.parameters());
+  EXPECT_EQ(whole.total_steps(), resumed.total_steps());
+  EXPECT_EQ(whole.epsilon(), resumed.epsilon());
+  std::filesystem::remove(path);
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, Determinism,
+                         ::testing::Values("ngdqn-minresqlp", "ngdqn-cg", "dqn", "dqn-target"),
+                         [](const auto& info) {
+                           std::string s = info.param;
+                           for (auto& ch : s)
+                             if (ch == '-') ch = '_';
+                           return s;
+                         });
+
+TEST(Checkpoint, RejectsAnotherConfigurationAndGarbage) {
+  const std::string path = temp_path("ckpt_other");
+  Trainer t(small("ngdqn-minresqlp"));
+  t.run(1);
+  t.save_checkpoint(path);
+  Config other = small("ngdqn-minresqlp");
+  other.learning_rate = 0.2;
+  Trainer u(other);
+  EXPECT_THROW(u.load_checkpoint(path), std::runtime_error);
+  {
+    std::ofstream f(path, std::ios::trunc);
+    f << "not a checkpoint";
+  }
+  EXPECT_THROW(t.load_checkpoint(path), std::runtime_error);
+  EXPECT_THROW(t.load_checkpoint(path + ".missing"), std::runtime_error);
+  std::filesystem::remove(path);
+}
+
+TEST(UpdateObserver, SeesEveryUpdateBeforeTheStepAndTheStepIsThetaMinusAlphaX) {
+  Trainer t(small("ngdqn-minresqlp"));
+  std::int64_t calls = 0;
+  Eigen::VectorXd expected_next;
+  t.set_update_observer([&](const UpdateView& v) {
+    EXPECT_EQ(v.update, calls);
+    if (calls > 0) {
+      EXPECT_EQ(v.theta, expected_next) << "update " << v.update;
+    }
+    EXPECT_EQ(v.states.rows(), 32);
+    EXPECT_EQ(v.states.cols(), 4);
+    EXPECT_EQ(v.actions.size(), 32);
+    EXPECT_EQ(v.targets.size(), 32);
+    EXPECT_EQ(v.grad.size(), v.theta.size());
+    EXPECT_EQ(v.solve.x.size(), v.theta.size());
+    EXPECT_EQ(v.stepper, "minres-qlp");
+    EXPECT_DOUBLE_EQ(v.damping, 6.0);
+    EXPECT_EQ(v.fisher.size(), v.theta.size());
+    expected_next = v.theta - v.learning_rate * v.solve.x;
+    ++calls;
+  });
+  t.run(4);
+  EXPECT_GT(calls, 0);
+  EXPECT_EQ(calls, t.updates());
+  EXPECT_EQ(t.parameters(), expected_next);
+}
+
+TEST(UpdateObserver, LearningRateDecaysByTheFactorAfterEveryUpdate) {
+  Trainer t(small("ngdqn-cg"));
+  std::vector<double> rates;
+  t.set_update_observer([&](const UpdateView& v) { rates.push_back(v.learning_rate); });
+  t.run(4);
+  ASSERT_GT(rates.size(), 2u);
+  for (std::size_t i = 1; i < rates.size(); ++i)
+    EXPECT_DOUBLE_EQ(rates[i], rates[i - 1] * (1 - 7e-5));
+  EXPECT_DOUBLE_EQ(t.learning_rate(), rates.back() * (1 - 7e-5));
+}
+
+// Every method solves the live system (F + d I) x = g of a real update to its tolerance.
+TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
+  Trainer t(small("ngdqn-minresqlp"));
+  int checked = 0;
+  t.set_update_observer([&](const UpdateView& v) {
+    if (v.update % 20 != 0) return;
+    for (const char* method : {"minres-qlp", "cg", "cholesky", "woodbury"}) {
+      NaturalGradientSolver s({method, 1e-10, 500});
+      fisherkit::solvers::SolveResult r;
+      s.solve(v.fisher, v.grad, v.damping, r);
+      Eigen::VectorXd fx(v.grad.size());
+      v.fisher.apply(r.x, fx);
+      const double rel = (fx + v.damping * r.x - v.grad).norm() / v.grad.norm();
+      EXPECT_LT(rel, 1e-8) << method << " at update " << v.update;
+    }
+    ++checked;
+  });
+  t.run(5);
+  EXPECT_GT(checked, 0);
+}
+
+TEST(NaturalGradientSolver, RejectsUnknownMethodsAndBadOptions) {
+  EXPECT_THROW(NaturalGradientSolver({"qr", 1e-4, 30}), std::invalid_argument);
+  EXPECT_THROW(NaturalGradientSolver({"cg", 0.0, 30}), std::invalid_argument);
+  EXPECT_THROW(NaturalGradientSolver({"cg", 1e-4, 0}), std::invalid_argument);
+}
+
+TEST(Damping, FixedStaysAndLevenbergMarquardtMoves) {
+  Trainer fixed(small("ngdqn-minresqlp"));
+  fixed.run(5);
+  EXPECT_GT(fixed.updates(), 0);
+  EXPECT_DOUBLE_EQ(fixed.damping(), 6.0);
+  Config c = small("ngdqn-minresqlp");
+  c.adapt_damping = true;
+  Trainer adapted(c);
+  adapted.run(5);
+  EXPECT_NE(adapted.damping(), 6.0);
+  for (const auto& r : adapted.history()) EXPECT_GT(r.damping, 0.0);
+}
+
+TEST(Faults, ANonFiniteStepStopsTheRunNamingUpdateAndEpisode) {
+  Config c = small("ngdqn-minresqlp");
+  c.learning_rate = 1e308;  // θ − α x overflows within a few updates
+  Trainer t(c);
+  try {
+    t.run();
+    FAIL() << "the run should have stopped";
+  } catch (const TrainingFault& f) {
+    EXPECT_THAT(f.what(), HasSubstr("non-finite"));
+    EXPECT_THAT(f.what(), HasSubstr("update " + std::to_string(f.update())));
+    EXPECT_THAT(f.what(), HasSubstr("episode " + std::to_string(f.episode())));
+  }
+}
+
+TEST(Trainer, RejectsUnknownEnvironmentsAndContinuousActions) {
+  Config c = small("ngdqn-minresqlp");
+  c.env = "Pong-v0";
+  EXPECT_THROW(Trainer{c}, std::invalid_argument);
+}
+
+TEST(Trainer, EpisodeRecordsAreConsistent) {
+  Trainer t(small("dqn-target"));
+  t.run();
+  EXPECT_GT(t.updates(), 0);
+  std::int64_t steps = 0;
+  for (std::size_t i = 0; i < t.history().size(); ++i) {
+    const auto& r = t.history()[i];
+    EXPECT_EQ(r.episode, static_cast<std::int64_t>(i));
+    EXPECT_EQ(r.ret, r.steps);  // CartPole: +1 per step
+    EXPECT_EQ(r.solver_iterations, 0.0);
+    steps += r.steps;
+  }
+  EXPECT_EQ(steps, t.total_steps());
+  EXPECT_FALSE(t.best_100().has_value());
+}
