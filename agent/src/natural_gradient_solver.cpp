@@ -1,7 +1,9 @@
 #include "fisherkit/agent/natural_gradient_solver.hpp"
 
 #include "fisherkit/solvers/cg.hpp"
+#include "fisherkit/solvers/cholmod_cholesky.hpp"
 #include "fisherkit/solvers/dense_cholesky.hpp"
+#include "fisherkit/solvers/gauss_jordan.hpp"
 #include "fisherkit/solvers/minres_qlp.hpp"
 #include "fisherkit/solvers/woodbury.hpp"
 
@@ -79,15 +81,17 @@ void NaturalGradientSolver::solve(const fisher::FisherOperator& fisher, const Ei
     case Method::gauss_jordan: {
       const auto t0 = std::chrono::steady_clock::now();
       const Eigen::MatrixXd f = fisher.explicit_matrix();
-      throw std::invalid_argument("PENDING-GJ");
+      result = solvers::gauss_jordan_solve(f, g, damping);
       result.stats.seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return;
     }
     case Method::cholmod: {
       const auto t0 = std::chrono::steady_clock::now();
+      // J changes with every batch, so each update pays one symbolic analysis.
       s.jacobian = fisher.jacobian();
-      throw std::invalid_argument("PENDING-CHOLMOD");
+      auto chol = solvers::CholmodCholesky::from_factor(s.jacobian, fisher.scale());
+      result = chol.solve(g, damping);
       result.stats.seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return;

@@ -1,1 +1,241 @@
+// The ngdqn command: bad input is refused before anything runs (exit 2), a non-finite step stops
+// the run (exit 1) leaving readable files, and a run SIGKILLed mid-way and resumed gives the same
+// deterministic columns (and the same Fisher log) as an uninterrupted run.
+
+#include "fisherkit/fisher/fisher_log.hpp"
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+namespace {
+
+const std::string kNgdqn = std::string(FISHERKIT_BIN_DIR) + "/ngdqn";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("fisherkit_agent_cli_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+// Starts ngdqn with args, stderr to `err_path`; returns the child's pid.
+pid_t spawn(const std::vector<std::string>& args, const std::string& err_path) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 2);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(kNgdqn.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(kNgdqn.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+struct Outcome {
+  int status;
+  std::string err;
+};
+
+Outcome run(const std::vector<std::string>& args) {
+  const std::string err = (fs::temp_directory_path() / "fisherkit_agent_cli_stderr.txt").string();
+  const pid_t pid = spawn(args, err);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  std::string l;
+  while (std::getline(in, l)) out.push_back(l);
+  return out;
+}
+
+// The deterministic columns of an episodes.csv row: all but solve_seconds and wall_seconds.
+std::string deterministic(const std::string& row) {
+  std::vector<std::string> f;
+  std::stringstream ss(row);
+  std::string x;
+  while (std::getline(ss, x, ',')) f.push_back(x);
+  EXPECT_EQ(f.size(), 9u) << row;
+  std::string out;
+  for (std::size_t i = 0; i < 7 && i < f.size(); ++i) out += f[i] + ",";
+  return out;
+}
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+struct BadInputCase {
+  const char* name;
+  std::vector<std::string> args;
+  const char* message;
+};
+
+class BadInput : public ::testing::TestWithParam<BadInputCase> {};
+
+TEST_P(BadInput, IsRefusedWithExitTwoBeforeAnythingIsWritten) {
+  const fs::path dir = fresh_dir(std::string("bad_") + GetParam().name);
+  const auto o = run(with(GetParam().args, {"--out", dir.string()}));
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_THAT(o.err, HasSubstr(GetParam().message));
+  EXPECT_FALSE(fs::exists(dir)) << "nothing may be written on bad input";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Ngdqn, BadInput,
+    ::testing::Values(
+        BadInputCase{
+            "preset", {"train", "--preset", "ngdqn-adam", "--env", "CartPole-v0"}, "ngdqn-adam"},
+        BadInputCase{"env", {"train", "--preset", "dqn", "--env", "Pong-v0"}, "Pong-v0"},
+        BadInputCase{"continuous",
+                     {"train", "--preset", "ngdqn-cg", "--env", "LunarLanderContinuous-v2"},
+                     "LunarLanderContinuous-v2"},
+        BadInputCase{
+            "field", {"train", "--preset", "dqn", "--env", "CartPole-v0", "--set", "lr=1"}, "lr"},
+        BadInputCase{
+            "solver",
+            {"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--set", "solver=qr"},
+            "qr"},
+        BadInputCase{"range",
+                     {"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--set", "gamma=2"},
+                     "gamma"},
+        BadInputCase{"episodes",
+                     {"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--episodes", "0"},
+                     "episodes"},
+        BadInputCase{
+            "flag", {"train", "--preset", "dqn", "--env", "CartPole-v0", "--colour"}, "colour"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Ngdqn, ANonFiniteStepStopsWithExitOneAndKeepsTheFiles) {
+  const fs::path dir = fresh_dir("nan");
+  const auto o2 = run({"train", "--preset", "ngdqn-minresqlp", "--env", "CartPole-v0", "--out",
+                       dir.string(), "--episodes", "20", "--set", "learning_rate=1e308", "--set",
+                       "batch_size=16", "--progress", "none"});
+  EXPECT_EQ(o2.status, 1) << o2.err;
+  EXPECT_THAT(o2.err, HasSubstr("non-finite"));
+  EXPECT_THAT(o2.err, HasSubstr("update "));
+  EXPECT_THAT(o2.err, HasSubstr("episode "));
+  ASSERT_TRUE(fs::exists(dir / "episodes.csv"));
+  EXPECT_EQ(lines(dir / "episodes.csv").front().substr(0, 14), "episode,steps,");
+  std::ifstream s(dir / "summary.json");
+  const auto summary = nlohmann::json::parse(s);
+  EXPECT_EQ(summary["status"], "fault");
+  EXPECT_THAT(summary["message"].get<std::string>(), HasSubstr("non-finite"));
+  EXPECT_TRUE(fs::exists(dir / "config.json"));
+}
+
+TEST(Ngdqn, WritesConfigEpisodesAndSummary) {
+  const fs::path dir = fresh_dir("files");
+  const auto o =
+      run({"train", "--preset", "dqn-target", "--env", "CartPole-v0", "--episodes", "12", "--seed",
+           "9", "--out", dir.string(), "--set", "learning_starts=100", "--progress", "plain"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.err, HasSubstr("dqn-target CartPole-v0"));  // the plain progress line
+  std::ifstream c(dir / "config.json");
+  const auto config = nlohmann::json::parse(c);
+  EXPECT_EQ(config["preset"], "dqn-target");
+  EXPECT_EQ(config["env"], "CartPole-v0");
+  EXPECT_EQ(config["seed"], 9);
+  EXPECT_EQ(config["learning_starts"], 100);
+  const auto rows = lines(dir / "episodes.csv");
+  ASSERT_EQ(rows.size(), 13u);
+  EXPECT_EQ(rows[0],
+            "episode,steps,return,epsilon,learning_rate,damping,solver_iterations,solve_seconds,"
+            "wall_seconds");
+  std::ifstream s(dir / "summary.json");
+  const auto summary = nlohmann::json::parse(s);
+  EXPECT_EQ(summary["episodes"], 12);
+  EXPECT_TRUE(summary["best_100_episode_average"].is_null());  // fewer than 100 episodes
+  EXPECT_GT(summary["total_steps"].get<int>(), 12);
+  EXPECT_GT(summary["wall_seconds"].get<double>(), 0.0);
+  // A second train into the same folder is refused unless forced.
+  const auto again =
+      run({"train", "--preset", "dqn", "--env", "CartPole-v0", "--out", dir.string()});
+  EXPECT_EQ(again.status, 2);
+}
+
+TEST(Ngdqn, AKilledRunResumesToTheSameEpisodesAndFisherLog) {
+  const std::vector<std::string> common = {"train",      "--preset",    "ngdqn-minresqlp",
+                                           "--env",      "CartPole-v0", "--episodes",
+                                           "60",         "--seed",      "5",
+                                           "--progress", "none",        "--log-every",
+                                           "25",         "--set",       "hidden_layers=32"};
+  const fs::path whole = fresh_dir("whole"), killed = fresh_dir("killed");
+  const auto a =
+      run(with(common, {"--out", whole.string(), "--log-fisher", (whole.string() + ".h5")}));
+  ASSERT_EQ(a.status, 0) << a.err;
+
+  const std::string err = (fs::temp_directory_path() / "fisherkit_agent_cli_killed.txt").string();
+  const pid_t pid = spawn(with(common, {"--out", killed.string(), "--checkpoint-every", "4",
+                                        "--log-fisher", killed.string() + ".h5"}),
+                          err);
+  // Kill once 14 episodes are written: between checkpoints (after episode 12, before 16).
+  bool exited_early = false;
+  for (;;) {
+    int st = 0;
+    if (waitpid(pid, &st, WNOHANG) == pid) {
+      exited_early = true;
+      break;
+    }
+    if (fs::exists(killed / "episodes.csv") && lines(killed / "episodes.csv").size() >= 15) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_FALSE(exited_early) << "the child finished before it could be killed";
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFSIGNALED(st));
+  ASSERT_TRUE(fs::exists(killed / "checkpoint.bin"));
+
+  const auto r = run({"train", "--resume", killed.string(), "--progress", "none"});
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  const auto wa = lines(whole / "episodes.csv"), wb = lines(killed / "episodes.csv");
+  ASSERT_EQ(wa.size(), 61u);
+  ASSERT_EQ(wb.size(), wa.size());
+  for (std::size_t i = 1; i < wa.size(); ++i)
+    EXPECT_EQ(deterministic(wa[i]), deterministic(wb[i])) << "row " << i;
+
+  fisherkit::fisher::FisherLogReader la(whole.string() + ".h5"), lb(killed.string() + ".h5");
+  ASSERT_GT(la.count(), 2);
+  ASSERT_EQ(la.count(), lb.count());
+  for (std::int64_t i = 0; i < la.count(); ++i) {
+    const auto sa = la.read(i), sb = lb.read(i);
+    EXPECT_EQ(sa.update, sb.update);
+    EXPECT_EQ(sa.update % 25, 0);
+    EXPECT_EQ(sa.theta, sb.theta) << "snapshot " << i;
+    ASSERT_TRUE(sa.solve.has_value());
+    EXPECT_EQ(sa.solve->x, sb.solve->x) << "snapshot " << i;
+    EXPECT_EQ(sa.solve->solver, "minres-qlp");
+  }
+}

@@ -181,7 +181,8 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
   int checked = 0;
   t.set_update_observer([&](const UpdateView& v) {
     if (v.update % 20 != 0) return;
-    for (const char* method : {"minres-qlp", "cg", "cholesky", "woodbury"}) {
+    for (const char* method :
+         {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "woodbury"}) {
       NaturalGradientSolver s({method, 1e-10, 500});
       fisherkit::solvers::SolveResult r;
       s.solve(v.fisher, v.grad, v.damping, r);
