@@ -58,17 +58,35 @@ NaturalGradientSolver::~NaturalGradientSolver() = default;
 NaturalGradientSolver::NaturalGradientSolver(NaturalGradientSolver&&) noexcept = default;
 NaturalGradientSolver& NaturalGradientSolver::operator=(NaturalGradientSolver&&) noexcept = default;
 
+bool NaturalGradientSolver::matrix_free() const {
+  return impl_->method == Method::minres_qlp || impl_->method == Method::cg;
+}
+
+void NaturalGradientSolver::solve(Eigen::Index n, const Product& product, const Eigen::VectorXd& g,
+                                  double damping, solvers::SolveResult& result) {
+  Impl& s = *impl_;
+  const auto op = solvers::make_operator(n, std::cref(product));
+  if (s.method == Method::minres_qlp) {
+    s.minres_options.damping = damping;
+    solvers::minres_qlp(op, g, s.minres_options, s.minres_ws, result);
+  } else if (s.method == Method::cg) {
+    s.cg_options.damping = damping;
+    solvers::cg(op, g, s.cg_options, s.cg_ws, result);
+  } else {
+    throw std::logic_error("the " + options_.method + " solver needs the Fisher operator itself");
+  }
+}
+
 void NaturalGradientSolver::solve(const fisher::FisherOperator& fisher, const Eigen::VectorXd& g,
                                   double damping, solvers::SolveResult& result) {
   Impl& s = *impl_;
   switch (s.method) {
     case Method::minres_qlp:
-      s.minres_options.damping = damping;
-      solvers::minres_qlp(fisher, g, s.minres_options, s.minres_ws, result);
-      return;
     case Method::cg:
-      s.cg_options.damping = damping;
-      solvers::cg(fisher, g, s.cg_options, s.cg_ws, result);
+      solve(
+          fisher.size(),
+          [&fisher](solvers::ConstVectorRef v, solvers::VectorRef y) { fisher.apply(v, y); }, g,
+          damping, result);
       return;
     case Method::cholesky: {
       const auto t0 = std::chrono::steady_clock::now();

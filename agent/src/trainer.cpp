@@ -87,7 +87,7 @@ struct Trainer::Impl {
   // Reused buffers: nothing below reallocates once the first update has run.
   Batch batch;
   Eigen::VectorXd targets, grad;
-  Eigen::MatrixXd state_row, upstream;
+  Eigen::MatrixXd state_row, upstream, fisher_jv;
   fisher::TdLossWorkspace td_ws;
   fisher::MlpWorkspace next_ws, act_ws, q_ws;
   solvers::SolveResult solve_result;
@@ -182,14 +182,33 @@ struct Trainer::Impl {
         fisher::td_loss_and_gradient(net, theta, batch.states, batch.actions, targets, grad, td_ws);
     if (!std::isfinite(loss)) fault("non-finite TD loss");
     if (!grad.allFinite()) fault("non-finite TD-loss gradient");
-    if (!fisher_op)
-      fisher_op =
-          std::make_unique<fisher::FisherOperator>(net, theta, batch.states, cfg.fisher_beta);
-    else
-      fisher_op->refresh();
+    // The Krylov methods without an observer reuse the TD loss's forward pass for F v (the
+    // products are those of FisherOperator::apply, bit for bit); an observer or an exact method
+    // gets the FisherOperator object, which runs its own forward pass (a third of the non-solve
+    // cost of an update: tanh dominates).
+    const bool need_object = update_observer || !ng->matrix_free();
+    if (need_object) {
+      if (!fisher_op)
+        fisher_op =
+            std::make_unique<fisher::FisherOperator>(net, theta, batch.states, cfg.fisher_beta);
+      else
+        fisher_op->refresh();
+    }
 
     const auto ts = Clock::now();
-    ng->solve(*fisher_op, grad, damping, solve_result);
+    if (need_object) {
+      ng->solve(*fisher_op, grad, damping, solve_result);
+    } else {
+      const double scale = cfg.fisher_beta * cfg.fisher_beta / static_cast<double>(batch.size());
+      ng->solve(
+          net.num_params(),
+          [this, scale](solvers::ConstVectorRef v, solvers::VectorRef y) {
+            net.jvp(theta, v, td_ws.net, fisher_jv);
+            fisher_jv *= scale;
+            net.vjp(theta, fisher_jv, td_ws.net, y);
+          },
+          grad, damping, solve_result);
+    }
     const double solve_seconds = seconds_since(ts);
     const Eigen::VectorXd& x = solve_result.x;
     if (x.size() != theta.size() || !x.allFinite())

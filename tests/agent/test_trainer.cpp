@@ -251,3 +251,18 @@ TEST(Trainer, EpisodeRecordsAreConsistent) {
   EXPECT_EQ(steps, t.total_steps());
   EXPECT_FALSE(t.best_100().has_value());
 }
+
+// Without an observer the Krylov steppers reuse the TD loss's forward pass for F v; with one
+// they use the FisherOperator object. Both must give the same run, bit for bit.
+TEST(Trainer, ObservingARunDoesNotChangeIt) {
+  for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg"}) {
+    Trainer plain(small(preset)), observed(small(preset));
+    std::int64_t seen = 0;
+    observed.set_update_observer([&](const UpdateView&) { ++seen; });
+    plain.run(5);
+    observed.run(5);
+    EXPECT_GT(seen, 0);
+    EXPECT_EQ(plain.parameters(), observed.parameters()) << preset;
+    expect_same_deterministic_columns(plain.history(), observed.history());
+  }
+}

@@ -5,6 +5,7 @@
 #include "fisherkit/fisher/fisher_operator.hpp"
 #include "fisherkit/solvers/solve_result.hpp"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -29,6 +30,15 @@ class NaturalGradientSolver {
   /// every time (ngdqn.md §3: no warm start); exact methods form what they need from F: the
   /// explicit matrix (cholesky, gauss-jordan), J (cholmod) or the layer-wise Gram (woodbury).
   void solve(const fisher::FisherOperator& fisher, const Eigen::VectorXd& g, double damping,
+             solvers::SolveResult& result);
+
+  /// A matrix-free product y = F v of size n (the Krylov methods need nothing else).
+  using Product = std::function<void(solvers::ConstVectorRef v, solvers::VectorRef y)>;
+  /// True for minres-qlp and cg, which need only products.
+  bool matrix_free() const;
+  /// The Krylov methods on a product alone; std::logic_error for the exact methods.
+  /// solve(fisher, …) of a Krylov method is exactly this with fisher.apply.
+  void solve(Eigen::Index n, const Product& product, const Eigen::VectorXd& g, double damping,
              solvers::SolveResult& result);
 
   const std::string& method() const { return options_.method; }
