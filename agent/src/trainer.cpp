@@ -18,6 +18,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 namespace fisherkit::agent {
 namespace {
 
@@ -376,10 +379,11 @@ struct Trainer::Impl {
       out.flush();
       if (!out) throw std::runtime_error("error writing checkpoint " + tmp);
     }
-    // fsync the data before the rename so a crash leaves either the old or the new checkpoint.
-    if (std::FILE* f = std::fopen(tmp.c_str(), "rb")) {
-      fflush(f);
-      std::fclose(f);
+    // The data must reach the disk before the rename, so a crash leaves the old or the new
+    // checkpoint, never a torn one under the final name.
+    if (const int fd = ::open(tmp.c_str(), O_RDONLY); fd >= 0) {
+      ::fsync(fd);
+      ::close(fd);
     }
     std::filesystem::rename(tmp, path);
   }

@@ -81,6 +81,9 @@ class Trainer {
   Trainer& operator=(const Trainer&) = delete;
 
   const Config& config() const;
+  /// Called at every natural-gradient update, before θ is stepped (DQN's Adam updates do not
+  /// call it). With an observer set the Krylov steppers run on the FisherOperator object the view
+  /// hands out; the run is the same bit for bit either way.
   void set_update_observer(UpdateObserver observer);
   void set_episode_observer(EpisodeObserver observer);
 
