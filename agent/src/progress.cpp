@@ -54,10 +54,14 @@ void ProgressReporter::finish(const std::string& status) {
 void ProgressReporter::print(bool final_line) {
   const double t = elapsed();
   const double since = static_cast<double>(done_ - std::max<std::int64_t>(first_done_, 0));
-  const double rate = t > 0 ? since / t : 0;
+  // No rate (and no ETA) until there is something to measure it on.
+  const double rate = t > 0.5 && since > 0 ? since / t : 0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : NAN;
   char rate_text[64];
-  std::snprintf(rate_text, sizeof rate_text, "%.2f %s/s", rate, o_.unit.c_str());
+  if (rate > 0)
+    std::snprintf(rate_text, sizeof rate_text, "%.2f %s/s", rate, o_.unit.c_str());
+  else
+    std::snprintf(rate_text, sizeof rate_text, "? %s/s", o_.unit.c_str());
   const double fraction =
       std::clamp(static_cast<double>(done_) / static_cast<double>(total_), 0.0, 1.0);
   if (terminal_) {

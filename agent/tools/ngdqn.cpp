@@ -164,10 +164,11 @@ Config resolve(const std::string& preset, const std::string& env,
   return c;
 }
 
-// Times NG and Adam updates in one process on the same environment and batch size.
+// Times NG and Adam updates in one process, on the same environment and batch size: each preset
+// trains for `episodes` episodes and reports the mean wall time of its updates (sample, targets,
+// gradient, solve or Adam step, parameter step).
 int time_updates(const std::string& env, int episodes, std::uint64_t seed) {
   nlohmann::json out;
-  double ng_seconds = 0, adam_seconds = 0;
   for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg", "dqn-target"}) {
     Config c = make_preset(preset, env);
     c.seed = seed;
@@ -181,15 +182,11 @@ int time_updates(const std::string& env, int episodes, std::uint64_t seed) {
                    {"mean_solve_seconds", timing.mean_solve_seconds},
                    {"mean_solver_iterations", timing.mean_solver_iterations},
                    {"batch_size", c.batch_size}};
-    if (std::string(preset) == "ngdqn-minresqlp") ng_seconds = timing.mean_update_seconds;
-    if (std::string(preset) == "dqn-target") adam_seconds = timing.mean_update_seconds;
-    out["ratio_" + std::string(preset) + "_over_adam"] = nullptr;
   }
+  const double adam = out["dqn-target"]["mean_update_seconds"].get<double>();
   for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg"})
     out["ratio_" + std::string(preset) + "_over_adam"] =
-        out[preset]["mean_update_seconds"].get<double>() / adam_seconds;
-  out.erase("ratio_dqn-target_over_adam");
-  (void)ng_seconds;
+        out[preset]["mean_update_seconds"].get<double>() / adam;
   std::cout << out.dump(2) << '\n';
   return 0;
 }
