@@ -113,15 +113,22 @@ class MinresQlpInconsistent : public ::testing::TestWithParam<InconsistentCase> 
   Vector b;
 };
 
-// With the default tight rtol the LS test cannot be met before T_k turns numerically singular;
-// the reference then stops on its "possibly singular" exit (‖x‖ would pass maxxnorm on a system
-// that looks like least squares): it backs up and drops the new component, and x is the
-// pseudoinverse solution. The status says which limit ended the loop; x is still the answer.
-TEST_P(MinresQlpInconsistent, TightToleranceEndsOnTheMinimumLengthSolution) {
+// With the default tight rtol the LS test cannot be met in double precision: the lagged relAres
+// bottoms out near 6e-9 once T_k's near-null Ritz value has converged (|γ_k| ~ 1e-8 ‖A‖), then
+// grows ~4× per step as rounding is amplified by 1/|γ_k|. The solver stops at that turn, drops
+// the new component and reports Status::singular (flag 9, not ok: rtol was not met) with x the
+// minimum-length solution to the attainable accuracy: its null-space part is at rounding level,
+// its range part within a few 1e-8 of pinv(A) b (the old ‖x‖-limit exit was 1e-6..1e-5 off).
+TEST_P(MinresQlpInconsistent, TightToleranceStopsAtTheAttainableMinimumLengthSolution) {
   const SolveResult r = minres_qlp(make_operator(a), b);
-  EXPECT_EQ(r.status, Status::xnorm_limit) << r.message;
-  EXPECT_LE(relative_error(r.x, pseudoinverse_solve(a, b)), 1e-4);
-  EXPECT_LT(r.x.norm(), 2 * pseudoinverse_solve(a, b).norm());
+  EXPECT_EQ(r.status, Status::singular) << r.message;
+  EXPECT_FALSE(r.ok());
+  const Vector xpinv = pseudoinverse_solve(a, b);
+  EXPECT_LE(relative_error(r.x, xpinv), 5e-8);
+  const Vector res = b - a * r.x;
+  EXPECT_LE((a * res).norm() / (4.0 * res.norm()), 1e-7);
+  // The null-space part of x is at rounding level: A⁺A x = x.
+  EXPECT_LE((pseudoinverse_solve(a, a * r.x) - r.x).norm(), 1e-12 * xpinv.norm());
 }
 
 // A looser rtol stops on the LS test: x is then a least-squares solution to that tolerance (its

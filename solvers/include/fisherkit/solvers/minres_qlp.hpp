@@ -13,6 +13,7 @@
 //   ‖A‖ ‖x‖ eps ≥ ‖b‖ (x is an eigenvector)                → eigenvector        (flag 5)
 //   ‖x‖ ≥ maxxnorm, Acond ≥ acondlim, k = maxit            → xnorm_limit, acond_limit,
 //   max_iterations |γ_k| ≤ eps ‖A‖ (T_k numerically singular)             → singular (flag 9)
+//   looks LS, |γ_k| ≤ √eps ‖A‖ and relAres rising (attainable accuracy reached)  → singular
 // where ‖A‖, ‖x‖ and Acond are the method's estimates and, with a preconditioner M, norms of r are
 // M⁻¹-norms. On the LS, Acond and (LS-like) xnorm exits the reference "backs up": the iteration
 // count and the rnorm / Acond estimates are those of the previous iterate, and the new component
@@ -21,6 +22,21 @@
 // codes do); when the loop ended on acond_limit, singular, max_iterations or an exhausted Lanczos
 // process (β_{k+1} ≤ eps ‖A‖) and these direct residuals pass the relres or relAres test, the
 // status says so (solved_rtol / least_squares_rtol).
+//
+// Inconsistent singular systems and a tight rtol (deviation from the SOL codes). Once the Ritz
+// value of T_k nearest the null space has converged (|γ_k| ≲ 1e-8 ‖A‖), the untruncated MINRES /
+// QLP iterate carries a component of size ~τ_k/γ_k along the near-null direction, and rounding
+// amplified by 1/|γ_k| makes the lagged relAres and the range error of x grow about as fast as
+// γ_k falls. relAres therefore bottoms out (≈ 5e-9 on a 40 × 40 test with 5 null eigenvalues), so
+// the LS test cannot fire for rtol below that; the reference then runs on until ‖x‖ reaches
+// maxxnorm and returns x 1e-6..1e-5 off pinv(A) b. Here the loop stops at the turn of relAres
+// when the system looks like least squares and T_k is near singular: the new component is
+// dropped (u_k = 0, backing up as on the other LS exits) and the status is Status::singular —
+// rtol was not met — with x the minimum-length solution to the attainable accuracy (null-space
+// part at rounding level, range part a few 1e-8 off pinv(A) b in the tests). The direct check at
+// exit upgrades it to least_squares_rtol when ‖(A + dI) r‖ does meet rtol. A truncated
+// continuation (keep dropping u_k, iterate on) does not recover the accuracy: the earlier
+// components of u are already polluted, so it is not used.
 //
 // Warm start: with x0 the solver iterates on the correction system (A + dI) Δ = b − (A + dI) x0 and
 // returns x = x0 + Δ. The tolerance stays relative to ‖b‖ (not to ‖b − (A + dI) x0‖): relres uses
@@ -96,6 +112,7 @@ enum class QlpStop {
   acond,                   // 7
   maxit,                   // 8
   singular,                // 9
+  ls_stalled,              // 9 on a least-squares problem: relAres turned upward, T_k near singular
   lanczos_end,             // F90 istop 1: β_{k+1} ≤ eps ‖A‖, the Krylov space is invariant
   operator_non_finite,
   preconditioner_non_finite,
@@ -132,9 +149,9 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
   SolveStats& st = result.stats;
   std::vector<double>& hist = st.residual_history;
   if (opt.record_history) hist.reserve(static_cast<std::size_t>(maxit) + 1);
-  result.message.reserve(200);
+  result.message.reserve(320);
   std::int64_t napps = 0;
-  char msg[200];
+  char msg[320];
 
   auto finish = [&](Status s, const char* text) {
     result.status = s;
@@ -231,6 +248,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
   double gamal_qlp = 0, vepln_qlp = 0, gama_qlp = 0, ul_qlp = 0, u_qlp = 0;
   double acondl = 1, rnorml = rnorm, arnorml = 0;
   bool likels = false, backed_up = false, x_not_updated = false;
+  const double ls_turn_gamma = std::sqrt(eps);
 
   while (flag == QlpStop::running) {
     ++itn;
@@ -349,7 +367,16 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     // A diagonal of L at rounding level relative to ‖A‖ means T_k is numerically singular: drop
     // the component (scale-invariant form of the reference's |γ| > eps test).
     const double gama_floor = eps * std::max(anorm, pnorm);
-    if (std::abs(gama) > gama_floor && xnorm_tmp < opt.maxxnorm) {
+    // On a least-squares problem the lagged relAres (its value for this step is known already)
+    // falls until T_k's near-null Ritz value has converged; from then on rounding, amplified by
+    // 1/|γ_k|, makes it and the error of x grow each step (see the header). Stop at the turn.
+    const double anorm_now = std::max({anorm, pnorm, std::abs(gama)});
+    const bool ls_turned = likels && itn > 2 && std::hypot(gbar, dltan) / anorm_now > relAresl &&
+                           std::abs(gama) <= ls_turn_gamma * anorm_now;
+    if (ls_turned) {
+      u = 0;
+      flag = QlpStop::ls_stalled;
+    } else if (std::abs(gama) > gama_floor && xnorm_tmp < opt.maxxnorm) {
       u = (tau - eta * ul2 - vepln * ul) / gama;
       if (std::hypot(xnorm_tmp, u) > opt.maxxnorm && likels) {
         u = 0;
@@ -489,7 +516,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     }
     // Back up on exits that judge the previous iterate: report it, not this one.
     if (flag == QlpStop::ls_rtol || flag == QlpStop::ls_eps || flag == QlpStop::acond ||
-        (flag == QlpStop::xnorm && (likels || x_not_updated))) {
+        flag == QlpStop::ls_stalled || (flag == QlpStop::xnorm && (likels || x_not_updated))) {
       backed_up = true;
       acond = acondl;
       rnorm = rnorml;
@@ -618,6 +645,11 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
       status = Status::singular;
       text = "the system appears exactly singular (|gamma_k| <= eps ||A||)";
       break;
+    case QlpStop::ls_stalled:
+      status = Status::singular;
+      text =
+          "singular LS problem: relAres stalled above rtol; x is min-length to attainable accuracy";
+      break;
     case QlpStop::lanczos_end:
       status = opt.verify_at_exit ? Status::breakdown : Status::least_squares_eps;
       text =
@@ -633,7 +665,8 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     default: break;
   }
   const bool upgradable = flag == QlpStop::acond || flag == QlpStop::singular ||
-                          flag == QlpStop::maxit || flag == QlpStop::lanczos_end;
+                          flag == QlpStop::ls_stalled || flag == QlpStop::maxit ||
+                          flag == QlpStop::lanczos_end;
   if (opt.verify_at_exit && upgradable) {
     if (relres_true <= rtol) {
       status = Status::solved_rtol;
