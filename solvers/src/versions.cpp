@@ -1,7 +1,7 @@
 #include "fisherkit/solvers/versions.hpp"
 
-#include <Eigen/Core>
 #include <cholmod.h>
+#include <Eigen/Core>
 
 namespace fisherkit::solvers {
 

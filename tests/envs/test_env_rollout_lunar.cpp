@@ -26,7 +26,8 @@ struct ProcessResult {
 };
 
 ProcessResult run_rollout(const std::string& args) {
-  const std::string err_path = ::testing::TempDir() + "env_rollout_lunar_stderr_" + std::to_string(getpid()) + ".txt";
+  const std::string err_path =
+      ::testing::TempDir() + "env_rollout_lunar_stderr_" + std::to_string(getpid()) + ".txt";
   std::string cmd = "'";
   cmd += FISHERKIT_BIN_DIR;
   cmd += "/env_rollout' " + args + " 2>'" + err_path + "'";
