@@ -1,0 +1,46 @@
+#pragma once
+// What the study measures at one update: one row per method, one row of eigenvalue estimates.
+
+#include "fisherkit/bench/method.hpp"
+
+#include <fisherkit/solvers/solve_result.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fisherkit::bench {
+
+/// One method's step against the exact reference step (a row of per_update.csv).
+struct MethodMetrics {
+  Method method = Method::minres_qlp;
+  solvers::Status status = solvers::Status::solved_rtol;
+  double step_norm = 0;          ///< ‖x‖
+  double angle_to_exact = 0;     ///< radians between x and the reference step
+  double relative_residual = 0;  ///< ‖(F + d I) x − g‖ / ‖g‖ with the explicit F
+  int iterations = 0;            ///< Krylov iterations; 0 for direct methods
+  std::int64_t operator_applications = 0;  ///< Fisher products F v (or J v + Jᵀ u pairs)
+  double seconds = 0;  ///< wall time of the solve including what the method builds
+};
+
+/// The largest eigenvalue of the undamped F by each estimator (a row of eigen.csv).
+struct EigenMetrics {
+  double damping = 0;
+  double lambda_max_exact = 0;    ///< from the symmetric eigendecomposition of F
+  double lambda_max_power = 0;    ///< power iteration
+  double lambda_max_lanczos = 0;  ///< Lanczos
+  double lambda_max_paper = 0;    ///< gradient ascent on the Rayleigh quotient (Appendix C)
+  std::int64_t power_operator_applications = 0;
+  std::int64_t lanczos_operator_applications = 0;
+  std::int64_t paper_operator_applications = 0;
+  double exact_step_norm = 0;  ///< ‖x*‖ of the reference step
+};
+
+struct UpdateReport {
+  std::int64_t update = 0;
+  int episode = 0;
+  std::vector<MethodMetrics> methods;
+  EigenMetrics eigen;
+};
+
+}  // namespace fisherkit::bench

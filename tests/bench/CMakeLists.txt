@@ -1,0 +1,7 @@
+# One test executable per file: test_<name>.cpp -> tests/bench_<name>.
+file(GLOB FISHERKIT_BENCH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${FISHERKIT_BENCH_TESTS})
+  get_filename_component(stem ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" stem ${stem})
+  fisherkit_add_test(NAME bench_${stem} SOURCES ${src} LIBS fisherkit::bench)
+endforeach()

@@ -1,0 +1,74 @@
+// per_update.csv and eigen.csv: the contract with the analysis library.
+#include "fisherkit/bench/study_files.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fisherkit::bench {
+namespace {
+
+std::vector<std::string> lines_of(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::filesystem::path fresh_folder(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("fisherkit_bench_" + name);
+  std::filesystem::remove_all(dir);
+  return dir / "nested";
+}
+
+TEST(StudyFiles, HeadersAreTheContractColumns) {
+  const auto dir = fresh_folder("headers");
+  { StudyFiles files(dir); }
+  EXPECT_EQ(lines_of(dir / "per_update.csv"),
+            std::vector<std::string>{"update,episode,method,step_norm,angle_to_exact,"
+                                     "relative_residual,iterations,operator_applications,seconds"});
+  EXPECT_EQ(lines_of(dir / "eigen.csv"),
+            std::vector<std::string>{
+                "update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,"
+                "lambda_max_paper,power_operator_applications,lanczos_operator_applications,"
+                "paper_operator_applications,exact_step_norm"});
+}
+
+TEST(StudyFiles, RowsRoundTripAndAreFlushedAsWritten) {
+  const auto dir = fresh_folder("rows");
+  StudyFiles files(dir);
+  UpdateReport r;
+  r.update = 41;
+  r.episode = 3;
+  r.methods.push_back(
+      {Method::cg, solvers::Status::solved_rtol, 0.1, 1.0 / 3.0, 2e-5, 7, 8, 1.25e-4});
+  r.methods.push_back({Method::woodbury, solvers::Status::solved_rtol, 0.2, 0, 1e-16, 1, 1, 3e-4});
+  r.eigen = {6.0, 81.5, 81.49, 81.5, 80.0, 120, 40, 900, 0.175};
+  files.write(r);
+  EXPECT_EQ(files.rows_written(), 1);
+  // Read while the writer is still open: every finished update is already on disk.
+  const auto per_update = lines_of(dir / "per_update.csv");
+  ASSERT_EQ(per_update.size(), 3u);
+  EXPECT_EQ(per_update[1],
+            "41,3,cg,0.10000000000000001,0.33333333333333331,2.0000000000000002e-05,7,8,0.000125");
+  EXPECT_EQ(per_update[2].substr(0, 14), "41,3,woodbury,");
+  const auto eigen = lines_of(dir / "eigen.csv");
+  ASSERT_EQ(eigen.size(), 2u);
+  EXPECT_EQ(eigen[1], "41,6,81.5,81.489999999999995,81.5,80,120,40,900,0.17499999999999999");
+  std::stringstream cell(per_update[1]);
+  std::string field;
+  std::vector<std::string> fields;
+  while (std::getline(cell, field, ',')) fields.push_back(field);
+  EXPECT_EQ(std::stod(fields[4]), 1.0 / 3.0);
+}
+
+TEST(StudyFiles, UnwritableFolderThrowsNamingIt) {
+  EXPECT_THROW(StudyFiles("/proc/no_such_place/x"), std::exception);
+}
+
+}  // namespace
+}  // namespace fisherkit::bench
