@@ -13,4 +13,8 @@ if(FISHERKIT_BUILD_BENCHMARKS)
       target_link_libraries(bench_${area} PRIVATE fisherkit::${area} benchmark::benchmark)  # each suite has its own main.cpp (custom context)
     endif()
   endforeach()
+  # bench_solvers --fisher-log: every solver on logged operators, timed as the study times them.
+  if(TARGET bench_solvers AND TARGET fisherkit_bench)
+    target_link_libraries(bench_solvers PRIVATE fisherkit::bench fisherkit::fisher)
+  endif()
 endif()

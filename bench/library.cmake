@@ -24,5 +24,13 @@ target_include_directories(fisherkit_bench PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(fisherkit_bench PUBLIC cxx_std_20)
 target_link_libraries(fisherkit_bench
-  PUBLIC fisherkit::solvers nlohmann_json::nlohmann_json
+  PUBLIC fisherkit::fisher fisherkit::solvers nlohmann_json::nlohmann_json
   PRIVATE HDF5::HDF5)
+
+# The study's command line drives the agent and ends with the analysis library's summary.
+# (analysis is added after bench by the top-level CMakeLists, so test for its folder, not target.)
+if(EXISTS ${PROJECT_SOURCE_DIR}/agent/CMakeLists.txt AND EXISTS ${PROJECT_SOURCE_DIR}/analysis/CMakeLists.txt)
+  add_executable(bench_inversion ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_inversion.cpp)
+  target_link_libraries(bench_inversion PRIVATE fisherkit::bench fisherkit::agent
+                        fisherkit::analysis CLI11::CLI11)
+endif()

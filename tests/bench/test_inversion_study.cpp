@@ -1,0 +1,152 @@
+// The study at one update, on a synthetic CartPole-sized system (4-64-2 tanh, n = 128): what every
+// method and estimator must show against the exact eigendecomposition step.
+#include "fisherkit/bench/inversion_study.hpp"
+
+#include "fisherkit/bench/reference_step.hpp"
+#include "fisherkit/bench/step_metrics.hpp"
+
+#include <fisherkit/fisher/fisher_operator.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace fisherkit::bench {
+namespace {
+
+struct Synthetic {
+  fisher::Mlp net{fisher::MlpSpec{{4, 64, 2}, fisher::Activation::tanh}};
+  Eigen::VectorXd theta;
+  Eigen::MatrixXd states;
+  Eigen::VectorXd grad;
+
+  explicit Synthetic(std::uint64_t seed, int n = 128) {
+    std::mt19937_64 rng(seed);
+    theta = net.init_params(rng);
+    std::normal_distribution<double> normal;
+    states.resize(n, 4);
+    for (Eigen::Index i = 0; i < states.size(); ++i) states.data()[i] = normal(rng);
+    grad.resize(net.num_params());
+    for (auto& g : grad) g = 0.01 * normal(rng);
+  }
+  FisherSystem system(double damping, std::int64_t update = 7) const {
+    return {net, theta, states, grad, damping, 1.0, update, 2};
+  }
+};
+
+const MethodMetrics& row(const UpdateReport& r, Method m) {
+  for (const auto& x : r.methods)
+    if (x.method == m) return x;
+  throw std::logic_error("no row for a method");
+}
+
+class InversionStudyAtDamping : public ::testing::TestWithParam<double> {};
+
+TEST_P(InversionStudyAtDamping, ExactMethodsMatchTheReferenceAndKrylovMethodsMeetTheirTolerance) {
+  const Synthetic s(11);
+  InversionStudy study;
+  const UpdateReport r = study.compare(s.system(GetParam()));
+  EXPECT_EQ(r.update, 7);
+  EXPECT_EQ(r.episode, 2);
+  ASSERT_EQ(r.methods.size(), all_methods.size());
+  for (std::size_t i = 0; i < all_methods.size(); ++i) {
+    const MethodMetrics& m = r.methods[i];
+    SCOPED_TRACE(std::string(to_string(m.method)));
+    EXPECT_EQ(m.method, all_methods[i]);  // per_update.csv keeps the options' order
+    EXPECT_TRUE(solvers::found_solution(m.status)) << solvers::to_string(m.status);
+    EXPECT_GT(m.seconds, 0);
+    EXPECT_GT(m.step_norm, 0);
+    if (is_iterative(m.method)) {
+      EXPECT_GT(m.iterations, 0);
+      EXPECT_GE(m.operator_applications, m.iterations);
+      EXPECT_LE(m.iterations, study.options().maxit);
+      EXPECT_LT(m.relative_residual, 1e-2);
+    } else {
+      EXPECT_LT(m.angle_to_exact, 1e-6);
+      EXPECT_LT(m.relative_residual, 1e-10);
+      EXPECT_NEAR(m.step_norm, r.eigen.exact_step_norm, 1e-10 * r.eigen.exact_step_norm);
+    }
+  }
+  // CG's recurred residual test is ‖r‖ ≤ rtol ‖g‖: the true residual is at that level.
+  EXPECT_LT(row(r, Method::cg).relative_residual, 10 * study.options().solver_rtol);
+}
+
+TEST_P(InversionStudyAtDamping, EstimatorsOfLambdaMaxAgainstTheExactValue) {
+  const Synthetic s(12);
+  InversionStudy study;
+  const EigenMetrics e = study.compare(s.system(GetParam())).eigen;
+  EXPECT_EQ(e.damping, GetParam());
+  EXPECT_GT(e.lambda_max_exact, 0);
+  EXPECT_NEAR(e.lambda_max_lanczos, e.lambda_max_exact, 1e-6 * e.lambda_max_exact);
+  EXPECT_NEAR(e.lambda_max_power, e.lambda_max_exact, 1e-2 * e.lambda_max_exact);
+  // The Rayleigh quotient never exceeds λmax.
+  EXPECT_LE(e.lambda_max_paper, e.lambda_max_exact * (1 + 1e-12));
+  EXPECT_GT(e.power_operator_applications, 0);
+  EXPECT_GT(e.lanczos_operator_applications, 0);
+  EXPECT_GT(e.paper_operator_applications, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Damping, InversionStudyAtDamping, ::testing::Values(0.5, 6.0, 60.0));
+
+TEST(InversionStudy, SameSystemGivesTheSameMetricsApartFromTime) {
+  const Synthetic s(13);
+  InversionStudy a, b;
+  const UpdateReport ra = a.compare(s.system(6));
+  a.compare(Synthetic(14).system(6));  // state carried between updates must not leak
+  const UpdateReport rb = a.compare(s.system(6));
+  const UpdateReport rc = b.compare(s.system(6));
+  for (const UpdateReport* r : {&rb, &rc}) {
+    for (std::size_t i = 0; i < ra.methods.size(); ++i) {
+      EXPECT_EQ(ra.methods[i].step_norm, r->methods[i].step_norm);
+      EXPECT_EQ(ra.methods[i].angle_to_exact, r->methods[i].angle_to_exact);
+      EXPECT_EQ(ra.methods[i].relative_residual, r->methods[i].relative_residual);
+      EXPECT_EQ(ra.methods[i].iterations, r->methods[i].iterations);
+      EXPECT_EQ(ra.methods[i].operator_applications, r->methods[i].operator_applications);
+    }
+    EXPECT_EQ(ra.eigen.lambda_max_power, r->eigen.lambda_max_power);
+    EXPECT_EQ(ra.eigen.lambda_max_lanczos, r->eigen.lambda_max_lanczos);
+    EXPECT_EQ(ra.eigen.lambda_max_paper, r->eigen.lambda_max_paper);
+  }
+}
+
+TEST(InversionStudy, EstimatorStartsDependOnTheUpdateIndex) {
+  const Synthetic s(15);
+  InversionStudy study;
+  const EigenMetrics e1 = study.compare(s.system(6, 1)).eigen;
+  const EigenMetrics e2 = study.compare(s.system(6, 2)).eigen;
+  EXPECT_NE(e1.lambda_max_paper, e2.lambda_max_paper);
+}
+
+TEST(InversionStudy, ReferenceStepSolvesTheDampedSystem) {
+  const Synthetic s(16);
+  const ReferenceStep ref = reference_step(s.system(6));
+  EXPECT_LT(relative_residual(ref.fisher, 6, ref.x, s.grad), 1e-13);
+  const fisher::FisherOperator op(s.net, s.theta, s.states);
+  EXPECT_LT((op.explicit_matrix() - ref.fisher).norm(), 1e-14 * ref.fisher.norm());
+  // F has rank at most n·k = 256 < p = 450.
+  EXPECT_NEAR(ref.lambda_min, 0, 1e-10 * ref.lambda_max);
+}
+
+TEST(InversionStudy, MisuseThrowsNamingTheProblem) {
+  const Synthetic s(17);
+  InversionStudy study;
+  EXPECT_THROW(study.compare(s.system(0)), std::invalid_argument);
+  EXPECT_THROW(study.compare(s.system(-1)), std::invalid_argument);
+  const Eigen::VectorXd short_grad = s.grad.head(10);
+  EXPECT_THROW(study.compare({s.net, s.theta, s.states, short_grad, 6, 1, 0, 0}),
+               std::invalid_argument);
+  StudyOptions bad;
+  bad.solver_rtol = 0;
+  EXPECT_THROW(InversionStudy{bad}, std::invalid_argument);
+  bad = {};
+  bad.maxit = 0;
+  EXPECT_THROW(InversionStudy{bad}, std::invalid_argument);
+  bad = {};
+  bad.methods.clear();
+  EXPECT_THROW(InversionStudy{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fisherkit::bench
