@@ -31,7 +31,7 @@ struct LoggedSystem {
   ReferenceStep reference;
 
   FisherSystem system() const {
-    return {log->network(), snapshot.theta, snapshot.states, snapshot.grad,
+    return {log->network(),   snapshot.theta,     snapshot.states, snapshot.grad,
             snapshot.damping, log->header().beta, snapshot.update, snapshot.episode};
   }
 };
@@ -134,9 +134,9 @@ bool register_fisher_log_benchmarks(int* argc, char** argv) {
   std::vector<std::int64_t> indices;
   if (have_list) {
     if (!parse_indices(list, indices)) {
-      std::fprintf(stderr,
-                   "bench_solvers: --snapshots expects non-negative integers like 0,5,9, got '%s'\n",
-                   list.c_str());
+      std::fprintf(
+          stderr, "bench_solvers: --snapshots expects non-negative integers like 0,5,9, got '%s'\n",
+          list.c_str());
       return false;
     }
   } else if (count > 0) {

@@ -1,9 +1,9 @@
 #include "fisherkit/bench/inversion_study.hpp"
 
-#include "fisherkit/bench/step_metrics.hpp"
-#include "lambda_max_estimates.hpp"
 #include "fisherkit/bench/method_runner.hpp"
 #include "fisherkit/bench/reference_step.hpp"
+#include "fisherkit/bench/step_metrics.hpp"
+#include "lambda_max_estimates.hpp"
 
 #include <cmath>
 #include <limits>
@@ -44,8 +44,7 @@ void validate(const StudyOptions& o) {
   require(std::isfinite(o.solver_rtol) && o.solver_rtol > 0 && o.solver_rtol < 1,
           "solver_rtol must lie in (0, 1), got " + std::to_string(o.solver_rtol));
   require(o.maxit >= 1, "maxit must be >= 1, got " + std::to_string(o.maxit));
-  require(std::isfinite(o.power_tolerance) && o.power_tolerance > 0,
-          "power_tolerance must be > 0");
+  require(std::isfinite(o.power_tolerance) && o.power_tolerance > 0, "power_tolerance must be > 0");
   require(o.power_maxit >= 1, "power_maxit must be >= 1");
   require(std::isfinite(o.lanczos_tolerance) && o.lanczos_tolerance > 0,
           "lanczos_tolerance must be > 0");
@@ -74,12 +73,11 @@ UpdateReport InversionStudy::compare(const FisherSystem& s) {
   const Eigen::Index p = s.net.num_params();
   require(s.theta.size() == p, "theta has " + std::to_string(s.theta.size()) +
                                    " entries, the network " + std::to_string(p) + " parameters");
-  require(s.grad.size() == p, "g has " + std::to_string(s.grad.size()) + " entries, expected " +
-                                  std::to_string(p));
+  require(s.grad.size() == p,
+          "g has " + std::to_string(s.grad.size()) + " entries, expected " + std::to_string(p));
   require(s.states.cols() == s.net.inputs() && s.states.rows() > 0,
           "the states are " + std::to_string(s.states.rows()) + " x " +
-              std::to_string(s.states.cols()) + ", expected n x " +
-              std::to_string(s.net.inputs()));
+              std::to_string(s.states.cols()) + ", expected n x " + std::to_string(s.net.inputs()));
   require(std::isfinite(s.damping) && s.damping > 0,
           "damping must be finite and > 0, got " + std::to_string(s.damping));
 

@@ -4,8 +4,8 @@
 
 #include "fisherkit/bench/fisher_system.hpp"
 #include "fisherkit/bench/inversion_study.hpp"
-#include "fisherkit/bench/update_report.hpp"
 #include "fisherkit/bench/reference_step.hpp"
+#include "fisherkit/bench/update_report.hpp"
 
 namespace fisherkit::bench {
 

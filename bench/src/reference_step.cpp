@@ -15,6 +15,7 @@ ReferenceStep reference_step(const FisherSystem& s) {
   if (!eig.ok()) throw std::runtime_error("reference step: " + eig.message());
   // d > 0 makes F + d I positive definite: the pseudoinverse solution is the solution.
   ref.x = eig.solve(s.grad, s.damping).x;
+  ref.eigenvalues = eig.eigenvalues();
   ref.lambda_min = eig.lambda_min();
   ref.lambda_max = eig.lambda_max();
   return ref;

@@ -14,7 +14,7 @@ std::int64_t replay_fisher_log(const std::string& path, InversionStudy& study, S
   std::int64_t compared = 0;
   for (std::int64_t i = 0; i < total; i += every) {
     const fisher::Snapshot snap = log.read(i);
-    const FisherSystem system{log.network(), snap.theta,   snap.states,  snap.grad,
+    const FisherSystem system{log.network(), snap.theta,        snap.states, snap.grad,
                               snap.damping,  log.header().beta, snap.update, snap.episode};
     const UpdateReport report = study.compare(system);
     files.write(report);

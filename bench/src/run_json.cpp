@@ -34,7 +34,8 @@ nlohmann::ordered_json run_json(const RunSettings& s, std::optional<std::int64_t
       "seconds per solve from (net, theta, states, g, d) to x, including what each method builds "
       "(forward pass; explicit J and F; CHOLMOD numeric factorisation; layer-wise Gram)";
   j["updates"] = updates ? nlohmann::ordered_json(*updates) : nlohmann::ordered_json();
-  j["wall_seconds"] = wall_seconds ? nlohmann::ordered_json(*wall_seconds) : nlohmann::ordered_json();
+  j["wall_seconds"] =
+      wall_seconds ? nlohmann::ordered_json(*wall_seconds) : nlohmann::ordered_json();
   j["cpu_model"] = cpu_model();
   j["git_revision"] = build_git_revision();
   j["library_versions"] = library_versions();
@@ -45,7 +46,8 @@ void write_json_atomically(const std::filesystem::path& path, const nlohmann::or
   const std::filesystem::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
+    if (!out)
+      throw std::runtime_error("cannot write " + tmp.string() + ": " + std::strerror(errno));
     out << value.dump(2) << '\n';
     out.flush();
     if (!out) throw std::runtime_error("writing " + tmp.string() + " failed");

@@ -2,8 +2,8 @@
 // CartPole-v0 for 100 episodes (the agent's ngdqn-cg preset: 4-64-2 tanh, batch 128, memory 50,000,
 // learning rate 0.01, fixed damping), stepping with CG, and at every update solves the same
 // (F + d I) x = g with every method against the exact reference step; or it does the same on a
-// recorded run (--replay FILE.h5). Writes per_update.csv, eigen.csv, run.json, fisher.h5 (live runs)
-// and, through the analysis library, summary.json, summary.md and the figures.
+// recorded run (--replay FILE.h5). Writes per_update.csv, eigen.csv, run.json, fisher.h5 (live
+// runs) and, through the analysis library, summary.json, summary.md and the figures.
 //
 // Exit status: 0 done, 1 the run failed (training fault, I/O, plotting), 2 bad options or input.
 
@@ -62,8 +62,7 @@ std::string status_line(const bench::UpdateReport& r) {
     if (m.method == bench::Method::minres_qlp) qlp_angle = m.angle_to_exact;
   }
   std::snprintf(text, sizeof text, "update %lld  angle cg %.2e qlp %.2e  lmax %.1f",
-                static_cast<long long>(r.update), cg_angle, qlp_angle,
-                r.eigen.lambda_max_exact);
+                static_cast<long long>(r.update), cg_angle, qlp_angle, r.eigen.lambda_max_exact);
   return text;
 }
 
@@ -115,7 +114,8 @@ std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::pat
                       bench::RunSettings& settings) {
   agent::Trainer trainer(config);
   settings = settings_of(config, cli, trainer.network());
-  bench::write_json_atomically(out / "run.json", bench::run_json(settings, std::nullopt, std::nullopt));
+  bench::write_json_atomically(out / "run.json",
+                               bench::run_json(settings, std::nullopt, std::nullopt));
 
   bench::InversionStudy study(study_options(config.solver_rtol, config.solver_maxit, config.seed));
   bench::StudyFiles files(out);
@@ -160,9 +160,8 @@ std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::pat
     files.write(report);
     last_status = status_line(report);
   });
-  trainer.set_episode_observer([&](const agent::EpisodeRecord&) {
-    progress.update(trainer.episodes_done(), last_status);
-  });
+  trainer.set_episode_observer(
+      [&](const agent::EpisodeRecord&) { progress.update(trainer.episodes_done(), last_status); });
   trainer.run();
   progress.finish(last_status);
   log.close();
@@ -235,7 +234,8 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   const std::int64_t count = reader->count();
   reader.reset();
 
-  bench::write_json_atomically(out / "run.json", bench::run_json(settings, std::nullopt, std::nullopt));
+  bench::write_json_atomically(out / "run.json",
+                               bench::run_json(settings, std::nullopt, std::nullopt));
   bench::InversionStudy study(options);
   bench::StudyFiles files(out);
   agent::ProgressOptions po;
@@ -243,12 +243,12 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   po.unit = "snap";
   agent::ProgressReporter progress(std::max<std::int64_t>(count, 1), po);
   std::string last_status = "empty log";
-  const std::int64_t compared = bench::replay_fisher_log(
-      cli.replay, study, files, cli.every,
-      [&](std::int64_t done, std::int64_t, const bench::UpdateReport& r) {
-        last_status = status_line(r);
-        progress.update(done, last_status);
-      });
+  const std::int64_t compared =
+      bench::replay_fisher_log(cli.replay, study, files, cli.every,
+                               [&](std::int64_t done, std::int64_t, const bench::UpdateReport& r) {
+                                 last_status = status_line(r);
+                                 progress.update(done, last_status);
+                               });
   progress.finish(last_status);
   return compared;
 }
@@ -276,7 +276,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0).description("in (0, 1)"));
   app.add_option("--maxit", cli.maxit, "Iteration cap of the Krylov solvers (default 50)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--seed", cli.seed, "Seed of the run and the estimators' start vectors (default 0)");
+  app.add_option("--seed", cli.seed,
+                 "Seed of the run and the estimators' start vectors (default 0)");
   app.add_option("--out", cli.out, "Output folder (default results/inversion)");
   auto* replay = app.add_option("--replay", cli.replay,
                                 "Run the comparison on a Fisher log instead of training")
@@ -290,8 +291,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "bench_inversion: %s\n%s", e.what(),
-                 "Run with --help for the options.\n");
+    std::fprintf(stderr, "bench_inversion: %s\n%s", e.what(), "Run with --help for the options.\n");
     return 2;
   }
   if (cli.solver_rtol && !(*cli.solver_rtol > 0 && *cli.solver_rtol < 1)) {

@@ -205,6 +205,45 @@ CholmodCholesky CholmodCholesky::from_symmetric(const Matrix& a) {
   return from_symmetric(Eigen::SparseMatrix<double>(lower.sparseView(1.0, 0.0)));
 }
 
+bool CholmodCholesky::replace_factor(const Matrix& j, double scale) {
+  Impl& im = *impl_;
+  if (!im.factor_form) {
+    throw std::invalid_argument("cholmod: replace_factor needs a solver made by from_factor");
+  }
+  const auto m = static_cast<Eigen::Index>(im.a->ncol);  // F = √s Jᵀ is p × m
+  if (j.rows() != m || j.cols() != im.n) {
+    throw std::invalid_argument("cholmod: replace_factor got a " + std::to_string(j.rows()) +
+                                " x " + std::to_string(j.cols()) + " J, the analysis is for " +
+                                std::to_string(m) + " x " + std::to_string(im.n));
+  }
+  if (!(scale > 0)) scale = 1.0 / static_cast<double>(m);
+  if (!std::isfinite(scale)) throw std::invalid_argument("cholmod: scale must be finite");
+  // Column k of F is row k of J: write it into the analysed pattern, counting what lands there
+  // against J's own nonzeros to detect one outside it.
+  const double root = std::sqrt(scale);
+  const auto* p = static_cast<const int*>(im.a->p);
+  const auto* i = static_cast<const int*>(im.a->i);
+  auto* x = static_cast<double*>(im.a->x);
+  Eigen::Index placed = 0;
+  im.diagonal.setZero();
+  for (Eigen::Index k = 0; k < m; ++k) {
+    for (int e = p[k]; e < p[k + 1]; ++e) {
+      const double v = root * j(k, i[e]);
+      x[e] = v;
+      im.diagonal[i[e]] += v * v;
+      if (v != 0) ++placed;
+    }
+  }
+  const Eigen::Index nonzeros = (j.array() != 0).count();
+  if (placed != nonzeros) {
+    *this = from_factor(j, scale);
+    return false;
+  }
+  im.finite = Eigen::Map<const Vector>(x, static_cast<Eigen::Index>(p[m])).allFinite();
+  im.factored_damping.reset();
+  return true;
+}
+
 Eigen::Index CholmodCholesky::size() const {
   return impl_->n;
 }

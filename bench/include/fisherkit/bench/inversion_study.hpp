@@ -14,6 +14,11 @@
 // factorisation (CHOLMOD; the symbolic analysis is done once, on the first update, whose time
 // includes it), the layer-wise Gram J Jᵀ (Woodbury). The reference, the residuals and the
 // eigenvalue estimates are computed outside the timed region.
+//
+// λmax estimators, all on the undamped F: power iteration and Lanczos on the matrix-free Fisher
+// operator; the paper's Appendix C ascent, which needs thousands of products, on F in its
+// eigenbasis diag(λ) — orthogonally similar to F, so the same estimate and the same count of
+// operator applications, at O(p) per product.
 
 #include "fisherkit/bench/fisher_system.hpp"
 #include "fisherkit/bench/method.hpp"

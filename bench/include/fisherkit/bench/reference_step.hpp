@@ -9,8 +9,9 @@
 namespace fisherkit::bench {
 
 struct ReferenceStep {
-  Eigen::MatrixXd fisher;  ///< explicit F (p × p)
-  Eigen::VectorXd x;       ///< (F + d I)⁻¹ g
+  Eigen::MatrixXd fisher;       ///< explicit F (p × p)
+  Eigen::VectorXd x;            ///< (F + d I)⁻¹ g
+  Eigen::VectorXd eigenvalues;  ///< of F, ascending
   double lambda_max = 0;
   double lambda_min = 0;
 };

@@ -20,9 +20,9 @@ struct RunSettings {
   double solver_rtol = 1e-4;
   int maxit = 50;
   std::uint64_t seed = 0;
-  int every = 1;                    ///< the comparison ran at every `every`-th update
-  std::string replay;               ///< the log replayed (mode "replay")
-  std::vector<int> layers;          ///< the Q-network, e.g. {4, 64, 2}
+  int every = 1;            ///< the comparison ran at every `every`-th update
+  std::string replay;       ///< the log replayed (mode "replay")
+  std::vector<int> layers;  ///< the Q-network, e.g. {4, 64, 2}
   std::string activation;
   int batch_size = 0;
   int memory_size = 0;

@@ -35,6 +35,13 @@ class CholmodCholesky {
   CholmodCholesky& operator=(CholmodCholesky&&) noexcept;
   ~CholmodCholesky();
 
+  /// New values for a solver made by from_factor, keeping its symbolic analysis: J must have the
+  /// shape analysed, and its nonzeros must lie in the analysed pattern (always true for a dense
+  /// J, e.g. a network's Jacobian from one update to the next). A J with a nonzero outside the
+  /// pattern is analysed afresh. Returns true when the analysis was reused. The next solve
+  /// refactorises. Throws std::invalid_argument for a solver from from_symmetric or another shape.
+  bool replace_factor(const Matrix& j, double scale = 0);
+
   Eigen::Index size() const;
   /// Solves (A + d I) x = b. Statuses: solved_rtol, zero_rhs, non_finite (A, J or b),
   /// not_positive_definite. Throws std::invalid_argument on a wrong size of b or a negative or
