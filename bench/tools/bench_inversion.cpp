@@ -311,6 +311,12 @@ int main(int argc, char** argv) {
       } catch (const std::invalid_argument& e) {
         throw UsageError(e.what());
       }
+    } else {
+      try {
+        const fisher::FisherLogReader probe(cli.replay);  // a bad log is bad input: nothing written
+      } catch (const std::exception& e) {
+        throw UsageError(std::string("--replay: ") + e.what());
+      }
     }
     std::error_code ec;
     fs::create_directories(out, ec);

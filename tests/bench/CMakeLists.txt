@@ -5,3 +5,8 @@ foreach(src ${FISHERKIT_BENCH_TESTS})
   string(REGEX REPLACE "^test_" "" stem ${stem})
   fisherkit_add_test(NAME bench_${stem} SOURCES ${src} LIBS fisherkit::bench)
 endforeach()
+
+# The end-to-end test runs the tool: build it first.
+if(TARGET bench_inversion AND TARGET bench_bench_inversion)
+  add_dependencies(bench_bench_inversion bench_inversion)
+endif()

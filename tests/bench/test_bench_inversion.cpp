@@ -1,0 +1,231 @@
+// bench_inversion end to end on a short run (10 episodes, every 5th update, fixed seed): the files
+// of the analysis contract, what the study must show, the replay of its own log, bad options.
+#include <fisherkit/fisher/fisher_log.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTool = std::string(FISHERKIT_BIN_DIR) + "/bench_inversion";
+const fs::path kRoot = fs::temp_directory_path() / "fisherkit_test_bench_inversion";
+
+int run(const std::string& args) {
+  const std::string cmd = kTool + " " + args + " >/dev/null 2>" + (kRoot / "stderr.txt").string();
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    throw std::runtime_error("no column " + name);
+  }
+  double number(std::size_t row, const std::string& name) const {
+    return std::stod(rows[row][column(name)]);
+  }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) out.push_back(field);
+  return out;
+}
+
+Csv read_csv(const fs::path& p) {
+  std::ifstream in(p);
+  Csv csv;
+  std::string line;
+  if (std::getline(in, line)) csv.header = split(line);
+  while (std::getline(in, line)) csv.rows.push_back(split(line));
+  return csv;
+}
+
+class BenchInversion : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fs::remove_all(kRoot);
+    fs::create_directories(kRoot);
+    live_status = run("--episodes 10 --every 5 --seed 3 --out " + (kRoot / "live").string());
+    replay_status = run("--replay " + (kRoot / "live" / "fisher.h5").string() +
+                        " --no-figures --out " + (kRoot / "replay").string());
+  }
+  static inline int live_status = -1;
+  static inline int replay_status = -1;
+  static fs::path live() { return kRoot / "live"; }
+};
+
+TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
+  ASSERT_EQ(live_status, 0);
+  for (const char* f : {"per_update.csv", "eigen.csv", "run.json", "summary.json", "summary.md",
+                        "fisher.h5", "inversion.png", "inversion.svg"}) {
+    EXPECT_TRUE(fs::exists(live() / f)) << f;
+  }
+  EXPECT_EQ(read_csv(live() / "per_update.csv").header,
+            split("update,episode,method,step_norm,angle_to_exact,relative_residual,iterations,"
+                  "operator_applications,seconds"));
+  EXPECT_EQ(read_csv(live() / "eigen.csv").header,
+            split("update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,"
+                  "lambda_max_paper,power_operator_applications,lanczos_operator_applications,"
+                  "paper_operator_applications,exact_step_norm"));
+  std::ifstream in(live() / "run.json");
+  const nlohmann::json run = nlohmann::json::parse(in);
+  for (const char* key : {"env", "episodes", "stepper", "damping", "solver_rtol", "maxit", "seed",
+                          "cpu_model", "wall_seconds", "git_revision", "library_versions"}) {
+    EXPECT_TRUE(run.contains(key)) << key;
+  }
+  EXPECT_EQ(run["env"], "CartPole-v0");
+  EXPECT_EQ(run["episodes"], 10);
+  EXPECT_EQ(run["stepper"], "cg");
+  EXPECT_EQ(run["seed"], 3);
+  EXPECT_GT(run["wall_seconds"].get<double>(), 0);
+  EXPECT_TRUE(run["library_versions"].contains("eigen"));
+}
+
+TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
+  ASSERT_EQ(live_status, 0);
+  const Csv pu = read_csv(live() / "per_update.csv");
+  const Csv eig = read_csv(live() / "eigen.csv");
+  const std::vector<std::string> methods{"minres-qlp", "cg",      "gauss-jordan",
+                                         "cholesky",   "cholmod", "woodbury"};
+  ASSERT_GE(eig.rows.size(), 5u);
+  ASSERT_EQ(pu.rows.size(), methods.size() * eig.rows.size());
+  for (std::size_t u = 0; u < eig.rows.size(); ++u) {
+    const std::string update = eig.rows[u][0];
+    EXPECT_EQ(std::stoll(update) % 5, 0);
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const auto& row = pu.rows[u * methods.size() + m];
+      EXPECT_EQ(row[0], update);
+      EXPECT_EQ(row[pu.column("method")], methods[m]);
+      EXPECT_GT(std::stod(row[pu.column("seconds")]), 0);
+    }
+  }
+}
+
+TEST_F(BenchInversion, ExactMethodsAgreeWithTheReferenceStep) {
+  ASSERT_EQ(live_status, 0);
+  const Csv pu = read_csv(live() / "per_update.csv");
+  const std::set<std::string> exact{"gauss-jordan", "cholesky", "cholmod", "woodbury"};
+  for (std::size_t i = 0; i < pu.rows.size(); ++i) {
+    const std::string method = pu.rows[i][pu.column("method")];
+    if (exact.count(method) == 0) continue;
+    EXPECT_LT(pu.number(i, "angle_to_exact"), 1e-6) << method << " row " << i;
+    EXPECT_LT(pu.number(i, "relative_residual"), 1e-10) << method << " row " << i;
+  }
+}
+
+TEST_F(BenchInversion, KrylovStepsPointAlmostAlongTheExactStep) {
+  ASSERT_EQ(live_status, 0);
+  const Csv pu = read_csv(live() / "per_update.csv");
+  for (std::size_t i = 0; i < pu.rows.size(); ++i) {
+    const std::string method = pu.rows[i][pu.column("method")];
+    if (method != "cg" && method != "minres-qlp") continue;
+    EXPECT_LT(pu.number(i, "angle_to_exact"), 0.1) << method << " row " << i;
+    EXPECT_GT(pu.number(i, "iterations"), 0);
+    EXPECT_LE(pu.number(i, "iterations"), 50);
+  }
+}
+
+TEST_F(BenchInversion, PowerIterationAndLanczosEstimateLambdaMax) {
+  ASSERT_EQ(live_status, 0);
+  const Csv eig = read_csv(live() / "eigen.csv");
+  std::size_t power_within = 0;
+  for (std::size_t i = 0; i < eig.rows.size(); ++i) {
+    const double exact = eig.number(i, "lambda_max_exact");
+    ASSERT_GT(exact, 0);
+    EXPECT_NEAR(eig.number(i, "lambda_max_lanczos"), exact, 1e-6 * exact) << "row " << i;
+    if (std::abs(eig.number(i, "lambda_max_power") - exact) <= 1e-2 * exact) ++power_within;
+    EXPECT_LE(eig.number(i, "lambda_max_paper"), exact * (1 + 1e-12));
+    EXPECT_EQ(eig.number(i, "damping"), 6.0);
+  }
+  EXPECT_GE(static_cast<double>(power_within), 0.95 * static_cast<double>(eig.rows.size()));
+}
+
+// The CG of the comparison runs with the agent's settings: its step is the step the agent took.
+TEST_F(BenchInversion, TheComparisonsCgStepIsTheLiveStep) {
+  ASSERT_EQ(live_status, 0);
+  const Csv pu = read_csv(live() / "per_update.csv");
+  const fisherkit::fisher::FisherLogReader log((live() / "fisher.h5").string());
+  std::map<long long, double> cg_norm;
+  for (std::size_t i = 0; i < pu.rows.size(); ++i) {
+    if (pu.rows[i][pu.column("method")] == "cg")
+      cg_norm[std::stoll(pu.rows[i][0])] = pu.number(i, "step_norm");
+  }
+  ASSERT_EQ(static_cast<std::size_t>(log.count()), cg_norm.size());
+  for (std::int64_t i = 0; i < log.count(); ++i) {
+    const auto snap = log.read(i);
+    ASSERT_TRUE(snap.solve.has_value());
+    EXPECT_EQ(snap.solve->solver, "cg");
+    EXPECT_NEAR(snap.solve->x.norm(), cg_norm.at(snap.update), 1e-12 * cg_norm.at(snap.update));
+  }
+}
+
+TEST_F(BenchInversion, ReplayOfItsOwnLogReproducesEveryMetricButTime) {
+  ASSERT_EQ(live_status, 0);
+  ASSERT_EQ(replay_status, 0);
+  for (const char* file : {"per_update.csv", "eigen.csv"}) {
+    const Csv a = read_csv(live() / file);
+    const Csv b = read_csv(kRoot / "replay" / file);
+    ASSERT_EQ(a.header, b.header);
+    ASSERT_EQ(a.rows.size(), b.rows.size()) << file;
+    for (std::size_t i = 0; i < a.rows.size(); ++i) {
+      for (std::size_t c = 0; c < a.header.size(); ++c) {
+        if (a.header[c] == "seconds") continue;
+        EXPECT_EQ(a.rows[i][c], b.rows[i][c]) << file << " row " << i << " " << a.header[c];
+      }
+    }
+  }
+  std::ifstream in(kRoot / "replay" / "run.json");
+  const nlohmann::json run = nlohmann::json::parse(in);
+  EXPECT_EQ(run["mode"], "replay");
+  EXPECT_EQ(run["seed"], 3);
+  EXPECT_EQ(run["stepper"], "cg");
+}
+
+class BadOptions : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BadOptions, ExitWithStatusTwoAndWriteNothing) {
+  fs::create_directories(kRoot);
+  const fs::path out = kRoot / "bad";
+  fs::remove_all(out);
+  {
+    std::ofstream junk(kRoot / "junk.h5");
+    junk << "not an HDF5 file\n";
+  }
+  std::string args = GetParam();
+  for (std::size_t at; (at = args.find("JUNK")) != std::string::npos;)
+    args.replace(at, 4, (kRoot / "junk.h5").string());
+  EXPECT_EQ(run(args + " --out " + out.string()), 2) << args;
+  EXPECT_FALSE(fs::exists(out)) << args;
+  std::ifstream err(kRoot / "stderr.txt");
+  const std::string message((std::istreambuf_iterator<char>(err)), {});
+  EXPECT_NE(message.find("bench_inversion"), std::string::npos) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, BadOptions,
+    ::testing::Values("--episodes 0", "--episodes many", "--damping -1", "--damping 0",
+                      "--solver-rtol 2", "--solver-rtol 0", "--maxit 0", "--every 0",
+                      "--stepper newton", "--env Pong-v0", "--replay /no/such/file.h5",
+                      "--replay JUNK", "--replay JUNK --episodes 3", "--frobnicate",
+                      "extra-argument"));
+
+}  // namespace
