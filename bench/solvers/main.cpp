@@ -1,4 +1,6 @@
 // bench_solvers: Google Benchmark main with the numerical library versions in the JSON context.
+#include "fisher_log_benchmarks.hpp"
+#include "fisherkit/bench/run_info.hpp"
 #include "fisherkit/solvers/versions.hpp"
 
 #include <benchmark/benchmark.h>
@@ -27,6 +29,11 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("krylov_blas",
                               "none: the Krylov solvers' vector work is fused loops, "
                               "the Fisher operator is Eigen GEMV");
+  benchmark::AddCustomContext("git_revision", fisherkit::bench::build_git_revision());
+  benchmark::AddCustomContext("hdf5_version",
+                              fisherkit::bench::library_versions()["hdf5"].get<std::string>());
+  // --fisher-log FILE.h5 [--snapshots 0,5,9]: the solvers on operators logged from training.
+  if (!fisherkit::bench::register_fisher_log_benchmarks(&argc, argv)) return 2;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -5,12 +5,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -24,8 +28,8 @@ namespace fs = std::filesystem;
 const std::string kTool = std::string(FISHERKIT_BIN_DIR) + "/bench_inversion";
 const fs::path kRoot = fs::temp_directory_path() / "fisherkit_test_bench_inversion";
 
-int run(const std::string& args) {
-  const std::string cmd = kTool + " " + args + " >/dev/null 2>" + (kRoot / "stderr.txt").string();
+int run(const std::string& args, const fs::path& stderr_file) {
+  const std::string cmd = kTool + " " + args + " >/dev/null 2>" + stderr_file.string();
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -61,12 +65,30 @@ Csv read_csv(const fs::path& p) {
 
 class BenchInversion : public ::testing::Test {
  protected:
+  // One short run and its replay serve every test. CTest runs each test in its own process,
+  // possibly in parallel: the first process (under a lock) runs the tool and stamps the results
+  // with the tool's modification time; the others reuse them while that stamp is current.
   static void SetUpTestSuite() {
-    fs::remove_all(kRoot);
     fs::create_directories(kRoot);
-    live_status = run("--episodes 10 --every 5 --seed 3 --out " + (kRoot / "live").string());
-    replay_status = run("--replay " + (kRoot / "live" / "fisher.h5").string() +
-                        " --no-figures --out " + (kRoot / "replay").string());
+    const int fd = ::open((kRoot / "lock").c_str(), O_CREAT | O_RDWR, 0644);
+    ASSERT_GE(fd, 0);
+    ::flock(fd, LOCK_EX);
+    const std::string stamp = std::to_string(fs::last_write_time(kTool).time_since_epoch().count());
+    std::ifstream marker_in(kRoot / "stamp.txt");
+    std::string old_stamp;
+    marker_in >> old_stamp >> live_status >> replay_status;
+    if (!marker_in || old_stamp != stamp) {
+      fs::remove_all(kRoot / "live");
+      fs::remove_all(kRoot / "replay");
+      live_status = run("--episodes 10 --every 5 --seed 3 --out " + live().string(),
+                        kRoot / "live_stderr.txt");
+      replay_status = run("--replay " + (live() / "fisher.h5").string() + " --no-figures --out " +
+                              (kRoot / "replay").string(),
+                          kRoot / "replay_stderr.txt");
+      std::ofstream(kRoot / "stamp.txt") << stamp << ' ' << live_status << ' ' << replay_status;
+    }
+    ::flock(fd, LOCK_UN);
+    ::close(fd);
   }
   static inline int live_status = -1;
   static inline int replay_status = -1;
@@ -203,29 +225,32 @@ TEST_F(BenchInversion, ReplayOfItsOwnLogReproducesEveryMetricButTime) {
 class BadOptions : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadOptions, ExitWithStatusTwoAndWriteNothing) {
-  fs::create_directories(kRoot);
-  const fs::path out = kRoot / "bad";
-  fs::remove_all(out);
+  // Each case has its own files: CTest may run the cases in parallel.
+  const std::string tag = "bad" + std::to_string(std::hash<std::string>{}(GetParam()));
+  const fs::path dir = kRoot / tag;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
   {
-    std::ofstream junk(kRoot / "junk.h5");
+    std::ofstream junk(dir / "junk.h5");
     junk << "not an HDF5 file\n";
   }
   std::string args = GetParam();
   for (std::size_t at; (at = args.find("JUNK")) != std::string::npos;)
-    args.replace(at, 4, (kRoot / "junk.h5").string());
-  EXPECT_EQ(run(args + " --out " + out.string()), 2) << args;
+    args.replace(at, 4, (dir / "junk.h5").string());
+  const fs::path out = dir / "out";
+  EXPECT_EQ(run(args + " --out " + out.string(), dir / "stderr.txt"), 2) << args;
   EXPECT_FALSE(fs::exists(out)) << args;
-  std::ifstream err(kRoot / "stderr.txt");
+  std::ifstream err(dir / "stderr.txt");
   const std::string message((std::istreambuf_iterator<char>(err)), {});
   EXPECT_NE(message.find("bench_inversion"), std::string::npos) << message;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cli, BadOptions,
-    ::testing::Values("--episodes 0", "--episodes many", "--damping -1", "--damping 0",
-                      "--solver-rtol 2", "--solver-rtol 0", "--maxit 0", "--every 0",
-                      "--stepper newton", "--env Pong-v0", "--replay /no/such/file.h5",
-                      "--replay JUNK", "--replay JUNK --episodes 3", "--frobnicate",
-                      "extra-argument"));
+INSTANTIATE_TEST_SUITE_P(Cli, BadOptions,
+                         ::testing::Values("--episodes 0", "--episodes many", "--damping -1",
+                                           "--damping 0", "--solver-rtol 2", "--solver-rtol 0",
+                                           "--maxit 0", "--every 0", "--stepper newton",
+                                           "--env Pong-v0", "--replay /no/such/file.h5",
+                                           "--replay JUNK", "--replay JUNK --episodes 3",
+                                           "--frobnicate", "extra-argument"));
 
 }  // namespace
