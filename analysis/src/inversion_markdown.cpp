@@ -44,7 +44,11 @@ std::string inversion_markdown(const Json& summary) {
   const auto& source = summary["source"];
   md += std::to_string(source["updates"].get<std::size_t>()) + " updates, " +
         std::to_string(source["per_update_rows"].get<std::size_t>()) +
-        " solves. Each cell: median [Q1, Q3] over the updates.\n\n";
+        " solves. Each cell: median [Q1, Q3] over the updates.";
+  if (summary.contains("reference_step") && summary["reference_step"].is_string()) {
+    md += " Exact step: " + summary["reference_step"].get<std::string>() + ".";
+  }
+  md += "\n\n";
   md +=
       "| Method | step norm | step / exact step | angle to exact (rad) | relative residual | "
       "iterations | operator applications | time per solve (ms) | time / Gauss-Jordan |\n";
@@ -55,8 +59,10 @@ std::string inversion_markdown(const Json& summary) {
     if (std::isfinite(ratio)) {
       ratio_text = format_short(ratio);
       const double speedup = number_of(m["speedup_over_gauss_jordan"]);
-      if (std::isfinite(speedup) && method != "gauss-jordan") {
+      if (std::isfinite(speedup) && speedup >= 1.0 && method != "gauss-jordan") {
         ratio_text += " (" + format_short(speedup) + "× faster)";
+      } else if (std::isfinite(speedup) && speedup < 1.0) {
+        ratio_text += " (" + format_short(1.0 / speedup) + "× slower)";
       }
     }
     md += "| " + method + " | " + cell(m["step_norm"]) + " | " +

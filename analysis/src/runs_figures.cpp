@@ -123,11 +123,13 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
   std::string s = "  set datafile missing NaN\n  set multiplot layout " + layout(envs.size()) +
                   " title " +
                   gnuplot_string("Training curves: mean over seeds of the " + w +
-                                 "-episode moving average, band from Q1 to Q3") +
+                                 "-episode moving average, band from Q1 to Q3\n") +
                   " font \",14\"\n";
   s += "  set grid\n  set xlabel \"episode\"\n  set ylabel \"return (" + w +
-       "-episode moving average)\"\n  set key bottom right font \",10\"\n";
+       "-episode moving average)\"\n  set key outside top center horizontal samplen 2 font "
+       "\",10\"\n  set autoscale xfix\n";
   s += "  set style fill transparent solid 0.25 noborder\n";
+  s += "  set offsets 0, 0, graph 0.04, graph 0.04\n";
   for (const auto& env : envs) {
     s += "  set title " + gnuplot_string(env) + "\n  plot \\\n";
     std::string bands, lines;
@@ -164,10 +166,12 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
   }
   write("training_runs.dat", per_run);
   s = "  set multiplot layout " + layout(envs.size()) + " title " +
-      gnuplot_string("Training runs: each run's " + w + "-episode moving average") +
+      gnuplot_string("Training runs: each run's " + w + "-episode moving average\n") +
       " font \",14\"\n";
   s += "  set grid\n  set xlabel \"episode\"\n  set ylabel \"return (" + w +
-       "-episode moving average)\"\n  set key bottom right font \",10\"\n";
+       "-episode moving average)\"\n  set key outside top center horizontal samplen 2 font "
+       "\",10\"\n  set autoscale xfix\n";
+  s += "  set offsets 0, 0, graph 0.04, graph 0.04\n";
   for (const auto& env : envs) {
     s += "  set title " + gnuplot_string(env) + "\n  plot \\\n";
     std::vector<std::string> titled;
@@ -206,7 +210,7 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
   write("best100_boxplot.dat", boxes);
   s = "  set datafile missing NaN\n  set multiplot layout " + layout(envs.size()) + " title " +
       gnuplot_string("Best " + w +
-                     "-episode average per run (box: median and IQR, whiskers: 1.5 IQR)") +
+                     "-episode average per run (box: median and IQR, whiskers: 1.5 IQR)\n") +
       " font \",14\"\n";
   s += "  set grid ytics\n  set ylabel \"best " + w +
        "-episode average return\"\n  unset key\n  set style boxplot outliers pointtype 7\n"
@@ -221,8 +225,8 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
     s += "  set title " + gnuplot_string(env) + "\n";
     if (members.empty()) {
       s += "  set label 1 " + gnuplot_string("no run with " + w + " episodes") +
-           " at graph 0.5,0.5 center\n  set xtics ()\n  plot [0:1][0:1] 2 notitle\n"
-           "  unset label 1\n";
+           " at graph 0.5,0.5 center\n  unset xtics\n  unset ytics\n"
+           "  plot [0:1][0:1] 2 notitle\n  unset label 1\n  set xtics\n  set ytics\n";
       continue;
     }
     std::string tics;
