@@ -41,9 +41,7 @@ bool FisherLogRecorder::selects(std::int64_t update, std::int64_t episode) const
   return update % schedule_.every == 0 && (schedule_.episodes < 0 || episode < schedule_.episodes);
 }
 
-void FisherLogRecorder::operator()(const UpdateView& v) {
-  if (!writer_ || !selects(v.update, v.episode)) return;
-  fisher::Snapshot& s = scratch_;
+void fill_snapshot(const UpdateView& v, fisher::Snapshot& s) {
   s.theta = v.theta;
   s.states = v.states;
   s.actions = v.actions;
@@ -61,7 +59,12 @@ void FisherLogRecorder::operator()(const UpdateView& v) {
   s.learning_rate = v.learning_rate;
   s.update = v.update;
   s.episode = v.episode;
-  writer_->append(s);
+}
+
+void FisherLogRecorder::operator()(const UpdateView& v) {
+  if (!writer_ || !selects(v.update, v.episode)) return;
+  fill_snapshot(v, scratch_);
+  writer_->append(scratch_);
 }
 
 std::int64_t FisherLogRecorder::count() const {

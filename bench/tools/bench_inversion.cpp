@@ -8,6 +8,7 @@
 // Exit status: 0 done, 1 the run failed (training fault, I/O, plotting), 2 bad options or input.
 
 #include <fisherkit/agent/config.hpp>
+#include <fisherkit/agent/fisher_log_recorder.hpp>
 #include <fisherkit/agent/progress.hpp>
 #include <fisherkit/agent/trainer.hpp>
 #include <fisherkit/analysis/errors.hpp>
@@ -135,23 +136,7 @@ std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::pat
   trainer.set_update_observer([&](const agent::UpdateView& v) {
     if (v.update % cli.every != 0) return;
     fisher::Snapshot snap;
-    snap.theta = v.theta;
-    snap.states = v.states;
-    snap.actions = v.actions;
-    snap.targets = v.targets;
-    snap.grad = v.grad;
-    fisher::SolveRecord live;
-    live.x = v.solve.x;
-    live.solver = std::string(v.stepper);
-    live.status = v.solve.status;
-    live.message = v.solve.message;
-    live.stats = v.solve.stats;
-    live.stats.residual_history.clear();
-    snap.solve = std::move(live);
-    snap.damping = v.damping;
-    snap.learning_rate = v.learning_rate;
-    snap.update = v.update;
-    snap.episode = v.episode;
+    agent::fill_snapshot(v, snap);
     log.append(snap);
     // The study reads the snapshot just written, exactly what a replay of fisher.h5 will read.
     const bench::FisherSystem system{v.net,     snap.theta,    snap.states, snap.grad,

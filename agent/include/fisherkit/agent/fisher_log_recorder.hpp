@@ -17,6 +17,11 @@ struct FisherLogSchedule {
   std::int64_t episodes = -1;  ///< only updates of episodes < this; −1: every episode
 };
 
+/// Writes the snapshot of one natural-gradient update into `out` (reusing its storage): θ, batch,
+/// targets, g, damping, learning rate, counters and the live solver's step with its statistics
+/// (the residual history is not logged).
+void fill_snapshot(const UpdateView& view, fisher::Snapshot& out);
+
 class FisherLogRecorder {
  public:
   /// Creates the log for the trainer's network and configuration. With `resume_before_update`
