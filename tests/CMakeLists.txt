@@ -7,6 +7,7 @@ function(fisherkit_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gmock GTest::gtest_main)
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${T_NAME} PRIVATE
     FISHERKIT_SHARED_DIR="${FISHERKIT_SHARED_DIR}"
     FISHERKIT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"

@@ -1,4 +1,5 @@
 #include "fisherkit/agent/episode_log.hpp"
+#include "fisherkit/test_support/scratch_folder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -56,7 +57,8 @@ TEST(EpisodeCsv, HasTheDocumentedColumnsAndRoundTripPrecision) {
   r.ret = 17.0;
   r.epsilon = 0.1 + 0.2;
   EXPECT_EQ(to_csv_line(r).substr(0, 30), "3,17,17,0.30000000000000004,0,");
-  const auto path = std::filesystem::temp_directory_path() / "fisherkit_agent_episodes.csv";
+  const fisherkit::test_support::ScratchFolder scratch("agent");
+  const auto path = scratch / "episodes.csv";
   {
     EpisodeCsvWriter w(path.string(), {r});
     r.episode = 4;
@@ -68,5 +70,4 @@ TEST(EpisodeCsv, HasTheDocumentedColumnsAndRoundTripPrecision) {
     while (std::getline(in, line)) ++lines;
     EXPECT_EQ(lines, 3);
   }
-  std::filesystem::remove(path);
 }

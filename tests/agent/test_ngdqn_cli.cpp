@@ -3,6 +3,7 @@
 // deterministic columns (and the same Fisher log) as an uninterrupted run.
 
 #include "fisherkit/fisher/fisher_log.hpp"
+#include "fisherkit/test_support/run_tool.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -26,46 +27,11 @@ using ::testing::HasSubstr;
 
 namespace {
 
-const std::string kNgdqn = std::string(FISHERKIT_BIN_DIR) + "/ngdqn";
+using fisherkit::test_support::ScratchFolder;
+using fisherkit::test_support::ToolRun;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("fisherkit_agent_cli_" + name);
-  fs::remove_all(d);
-  return d;
-}
-
-// Starts ngdqn with args, stderr to `err_path`; returns the child's pid.
-pid_t spawn(const std::vector<std::string>& args, const std::string& err_path) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fd = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, 2);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(kNgdqn.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(kNgdqn.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-struct Outcome {
-  int status;
-  std::string err;
-};
-
-Outcome run(const std::vector<std::string>& args) {
-  const std::string err = (fs::temp_directory_path() / "fisherkit_agent_cli_stderr.txt").string();
-  const pid_t pid = spawn(args, err);
-  int st = 0;
-  waitpid(pid, &st, 0);
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, ss.str()};
+ToolRun run(const std::vector<std::string>& args) {
+  return fisherkit::test_support::run_tool("ngdqn", args);
 }
 
 std::vector<std::string> lines(const fs::path& p) {
@@ -104,9 +70,10 @@ struct BadInputCase {
 class BadInput : public ::testing::TestWithParam<BadInputCase> {};
 
 TEST_P(BadInput, IsRefusedWithExitTwoBeforeAnythingIsWritten) {
-  const fs::path dir = fresh_dir(std::string("bad_") + GetParam().name);
+  const ScratchFolder scratch("agent_cli");
+  const fs::path dir = scratch / "out";
   const auto o = run(with(GetParam().args, {"--out", dir.string()}));
-  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_EQ(o.exit_code, 2) << o.err;
   EXPECT_THAT(o.err, HasSubstr(GetParam().message));
   EXPECT_FALSE(fs::exists(dir)) << "nothing may be written on bad input";
 }
@@ -137,11 +104,12 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Ngdqn, ANonFiniteStepStopsWithExitOneAndKeepsTheFiles) {
-  const fs::path dir = fresh_dir("nan");
+  const ScratchFolder scratch("agent_cli");
+  const fs::path dir = scratch / "nan";
   const auto o2 = run({"train", "--preset", "ngdqn-minresqlp", "--env", "CartPole-v0", "--out",
                        dir.string(), "--episodes", "20", "--set", "learning_rate=1e308", "--set",
                        "batch_size=16", "--progress", "none"});
-  EXPECT_EQ(o2.status, 1) << o2.err;
+  EXPECT_EQ(o2.exit_code, 1) << o2.err;
   EXPECT_THAT(o2.err, HasSubstr("non-finite"));
   EXPECT_THAT(o2.err, HasSubstr("update "));
   EXPECT_THAT(o2.err, HasSubstr("episode "));
@@ -155,11 +123,12 @@ TEST(Ngdqn, ANonFiniteStepStopsWithExitOneAndKeepsTheFiles) {
 }
 
 TEST(Ngdqn, WritesConfigEpisodesAndSummary) {
-  const fs::path dir = fresh_dir("files");
+  const ScratchFolder scratch("agent_cli");
+  const fs::path dir = scratch / "files";
   const auto o =
       run({"train", "--preset", "dqn-target", "--env", "CartPole-v0", "--episodes", "12", "--seed",
            "9", "--out", dir.string(), "--set", "learning_starts=100", "--progress", "plain"});
-  ASSERT_EQ(o.status, 0) << o.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_THAT(o.err, HasSubstr("dqn-target CartPole-v0"));  // the plain progress line
   std::ifstream c(dir / "config.json");
   const auto config = nlohmann::json::parse(c);
@@ -181,7 +150,7 @@ TEST(Ngdqn, WritesConfigEpisodesAndSummary) {
   // A second train into the same folder is refused unless forced.
   const auto again =
       run({"train", "--preset", "dqn", "--env", "CartPole-v0", "--out", dir.string()});
-  EXPECT_EQ(again.status, 2);
+  EXPECT_EQ(again.exit_code, 2);
 }
 
 TEST(Ngdqn, AKilledRunResumesToTheSameEpisodesAndFisherLog) {
@@ -190,15 +159,17 @@ TEST(Ngdqn, AKilledRunResumesToTheSameEpisodesAndFisherLog) {
                                            "60",         "--seed",      "5",
                                            "--progress", "none",        "--log-every",
                                            "25",         "--set",       "hidden_layers=32"};
-  const fs::path whole = fresh_dir("whole"), killed = fresh_dir("killed");
+  const ScratchFolder scratch("agent_cli");
+  const fs::path whole = scratch / "whole", killed = scratch / "killed";
   const auto a =
       run(with(common, {"--out", whole.string(), "--log-fisher", (whole.string() + ".h5")}));
-  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(a.exit_code, 0) << a.err;
 
-  const std::string err = (fs::temp_directory_path() / "fisherkit_agent_cli_killed.txt").string();
-  const pid_t pid = spawn(with(common, {"--out", killed.string(), "--checkpoint-every", "4",
-                                        "--log-fisher", killed.string() + ".h5"}),
-                          err);
+  const pid_t pid = fisherkit::test_support::spawn_program(
+      fisherkit::test_support::tool_path("ngdqn"),
+      with(common, {"--out", killed.string(), "--checkpoint-every", "4", "--log-fisher",
+                    killed.string() + ".h5"}),
+      "", (scratch / "killed_stderr.txt").string());
   // Kill once 14 episodes are written: between checkpoints (after episode 12, before 16).
   bool exited_early = false;
   for (;;) {
@@ -218,7 +189,7 @@ TEST(Ngdqn, AKilledRunResumesToTheSameEpisodesAndFisherLog) {
   ASSERT_TRUE(fs::exists(killed / "checkpoint.bin"));
 
   const auto r = run({"train", "--resume", killed.string(), "--progress", "none"});
-  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
 
   const auto wa = lines(whole / "episodes.csv"), wb = lines(killed / "episodes.csv");
   ASSERT_EQ(wa.size(), 61u);

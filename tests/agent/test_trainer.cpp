@@ -4,6 +4,7 @@
 #include "fisherkit/agent/natural_gradient_solver.hpp"
 #include "fisherkit/agent/td_targets.hpp"
 #include "fisherkit/agent/trainer.hpp"
+#include "fisherkit/test_support/scratch_folder.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -42,10 +43,6 @@ void expect_same_deterministic_columns(const std::vector<EpisodeRecord>& a,
     EXPECT_EQ(a[i].damping, b[i].damping) << "episode " << i;
     EXPECT_EQ(a[i].solver_iterations, b[i].solver_iterations) << "episode " << i;
   }
-}
-
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("fisherkit_agent_" + name)).string();
 }
 
 }  // namespace
@@ -93,7 +90,8 @@ TEST_P(Determinism, SameSeedSameRunDifferentSeedDifferentRun) {
 TEST_P(Determinism, CheckpointAndResumeContinueIdentically) {
   Trainer whole(small(GetParam()));
   whole.run();
-  const std::string path = temp_path(std::string("ckpt_") + GetParam());
+  const fisherkit::test_support::ScratchFolder scratch("agent");
+  const std::string path = (scratch / "checkpoint.bin").string();
   {
     Trainer first(small(GetParam()));
     first.run(5);
@@ -107,7 +105,6 @@ TEST_P(Determinism, CheckpointAndResumeContinueIdentically) {
   EXPECT_EQ(whole.parameters(), resumed.parameters());
   EXPECT_EQ(whole.total_steps(), resumed.total_steps());
   EXPECT_EQ(whole.epsilon(), resumed.epsilon());
-  std::filesystem::remove(path);
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, Determinism,
@@ -120,7 +117,8 @@ INSTANTIATE_TEST_SUITE_P(Presets, Determinism,
                          });
 
 TEST(Checkpoint, RejectsAnotherConfigurationAndGarbage) {
-  const std::string path = temp_path("ckpt_other");
+  const fisherkit::test_support::ScratchFolder scratch("agent");
+  const std::string path = (scratch / "checkpoint.bin").string();
   Trainer t(small("ngdqn-minresqlp"));
   t.run(1);
   t.save_checkpoint(path);
@@ -134,7 +132,6 @@ TEST(Checkpoint, RejectsAnotherConfigurationAndGarbage) {
   }
   EXPECT_THROW(t.load_checkpoint(path), std::runtime_error);
   EXPECT_THROW(t.load_checkpoint(path + ".missing"), std::runtime_error);
-  std::filesystem::remove(path);
 }
 
 TEST(UpdateObserver, SeesEveryUpdateBeforeTheStepAndTheStepIsThetaMinusAlphaX) {

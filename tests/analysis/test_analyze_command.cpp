@@ -6,29 +6,17 @@
 #include <cstdlib>
 #include <string>
 
-#include "scratch_folder.hpp"
+#include "fisherkit/test_support/run_tool.hpp"
 
-using fisherkit::analysis::testing::read_file;
-using fisherkit::analysis::testing::ScratchFolder;
-using fisherkit::analysis::testing::write_file;
+using fisherkit::test_support::read_file;
+using fisherkit::test_support::ScratchFolder;
+using fisherkit::test_support::write_file;
 using ::testing::HasSubstr;
 
 namespace {
 
-struct Outcome {
-  int exit_code = -1;
-  std::string err;
-};
-
-Outcome analyze(const ScratchFolder& dir, const std::string& arguments) {
-  const auto err = dir / "stderr.txt";
-  const std::string command = std::string(FISHERKIT_BIN_DIR) + "/analyze " + arguments + " > " +
-                              (dir / "stdout.txt").string() + " 2> " + err.string();
-  const int status = std::system(command.c_str());
-  Outcome o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.err = read_file(err);
-  return o;
+fisherkit::test_support::ToolRun analyze(const std::string& arguments) {
+  return fisherkit::test_support::run_tool("analyze", fisherkit::test_support::words(arguments));
 }
 
 void write_study(const std::filesystem::path& dir) {
@@ -48,26 +36,26 @@ void write_study(const std::filesystem::path& dir) {
 
 TEST(AnalyzeCommand, UsageErrorsExitWithTwo) {
   ScratchFolder dir;
-  EXPECT_EQ(analyze(dir, "").exit_code, 2);
-  EXPECT_EQ(analyze(dir, "frobnicate").exit_code, 2);
-  const auto no_out = analyze(dir, "runs " + dir.path().string());
+  EXPECT_EQ(analyze("").exit_code, 2);
+  EXPECT_EQ(analyze("frobnicate").exit_code, 2);
+  const auto no_out = analyze("runs " + dir.path().string());
   EXPECT_EQ(no_out.exit_code, 2);
   EXPECT_THAT(no_out.err, HasSubstr("--out"));
-  EXPECT_EQ(analyze(dir, "--help").exit_code, 0);
+  EXPECT_EQ(analyze("--help").exit_code, 0);
 }
 
 TEST(AnalyzeCommand, InversionRedrawsSummaryAndFigures) {
   ScratchFolder dir;
   write_study(dir / "study");
-  const auto o = analyze(dir, "inversion " + (dir / "study").string());
+  const auto o = analyze("inversion " + (dir / "study").string());
   ASSERT_EQ(o.exit_code, 0) << o.err;
   for (const char* f : {"summary.json", "summary.md", "inversion.png", "inversion.svg",
                         "inversion.gp", "lambda_max_estimators.png", "lambda_max_estimators.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "study" / f)) << f;
   }
-  EXPECT_THAT(read_file(dir / "stdout.txt"), HasSubstr("| cg |"));
-  const auto elsewhere = analyze(dir, "inversion " + (dir / "study").string() +
-                                          " --no-figures --out " + (dir / "tables").string());
+  EXPECT_THAT(o.out, HasSubstr("| cg |"));
+  const auto elsewhere = analyze("inversion " + (dir / "study").string() + " --no-figures --out " +
+                                 (dir / "tables").string());
   ASSERT_EQ(elsewhere.exit_code, 0) << elsewhere.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "tables" / "summary.md"));
   EXPECT_FALSE(std::filesystem::exists(dir / "tables" / "inversion.png"));
@@ -75,7 +63,7 @@ TEST(AnalyzeCommand, InversionRedrawsSummaryAndFigures) {
 
 TEST(AnalyzeCommand, BadInversionInputExitsWithTwoNamingFileLineAndColumn) {
   ScratchFolder dir;
-  const auto missing = analyze(dir, "inversion " + (dir / "nothing").string());
+  const auto missing = analyze("inversion " + (dir / "nothing").string());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr("nothing: not a folder"));
   write_study(dir / "study");
@@ -84,7 +72,7 @@ TEST(AnalyzeCommand, BadInversionInputExitsWithTwoNamingFileLineAndColumn) {
              "update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,"
              "lambda_max_paper,power_operator_applications,lanczos_operator_applications,"
              "paper_operator_applications,exact_step_norm\n0,6,eighty,1,1,1,1,1,1,1\n");
-  const auto bad = analyze(dir, "inversion " + (dir / "study").string());
+  const auto bad = analyze("inversion " + (dir / "study").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err,
               HasSubstr("eigen.csv:2: column 'lambda_max_exact': 'eighty' is not a number"));
@@ -94,8 +82,8 @@ TEST(AnalyzeCommand, BadInversionInputExitsWithTwoNamingFileLineAndColumn) {
 TEST(AnalyzeCommand, AMissingGnuplotExitsWithThreeAfterWritingTheTables) {
   ScratchFolder dir;
   write_study(dir / "study");
-  const auto o = analyze(
-      dir, "inversion " + (dir / "study").string() + " --gnuplot " + (dir / "no-gnuplot").string());
+  const auto o = analyze("inversion " + (dir / "study").string() + " --gnuplot " +
+                         (dir / "no-gnuplot").string());
   EXPECT_EQ(o.exit_code, 3);
   EXPECT_THAT(o.err, HasSubstr("cannot run"));
   EXPECT_TRUE(std::filesystem::exists(dir / "study" / "summary.json"));
@@ -112,14 +100,14 @@ TEST(AnalyzeCommand, RunsSummarisesRunFoldersAndRejectsBadOnes) {
     for (int i = 1; i <= 120; ++i) csv += std::to_string(i) + ",10," + std::to_string(i) + "\n";
     write_file(run / "episodes.csv", csv);
   }
-  const auto o = analyze(dir, (dir / "run1").string().insert(0, "runs ") + " " +
-                                  (dir / "run2").string() + " --out " + (dir / "out").string());
+  const auto o = analyze((dir / "run1").string().insert(0, "runs ") + " " +
+                         (dir / "run2").string() + " --out " + (dir / "out").string());
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_THAT(read_file(dir / "out" / "groups.csv"), HasSubstr("CartPole-v0,ngdqn-cg,2,2,70.5"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "best100_boxplot.png"));
   write_file(dir / "run2" / "episodes.csv", "episode,steps,return\n1,10\n");
-  const auto bad = analyze(dir, "runs " + (dir / "run1").string() + " " + (dir / "run2").string() +
-                                    " --out " + (dir / "out").string());
+  const auto bad = analyze("runs " + (dir / "run1").string() + " " + (dir / "run2").string() +
+                           " --out " + (dir / "out").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("episodes.csv:2: expected 3 fields"));
   EXPECT_THAT(read_file(dir / "out" / "groups.csv"), HasSubstr("70.5"));

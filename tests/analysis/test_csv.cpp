@@ -6,11 +6,11 @@
 #include <cmath>
 
 #include "fisherkit/analysis/errors.hpp"
-#include "scratch_folder.hpp"
+#include "fisherkit/test_support/scratch_folder.hpp"
 
 namespace fa = fisherkit::analysis;
-using fa::testing::ScratchFolder;
-using fa::testing::write_file;
+using fisherkit::test_support::ScratchFolder;
+using fisherkit::test_support::write_file;
 using ::testing::HasSubstr;
 
 namespace {

@@ -9,12 +9,12 @@
 #include "fisherkit/analysis/errors.hpp"
 #include "fisherkit/analysis/gnuplot.hpp"
 #include "fisherkit/analysis/statistics.hpp"
-#include "scratch_folder.hpp"
+#include "fisherkit/test_support/scratch_folder.hpp"
 
 namespace fa = fisherkit::analysis;
-using fa::testing::read_file;
-using fa::testing::ScratchFolder;
-using fa::testing::write_file;
+using fisherkit::test_support::read_file;
+using fisherkit::test_support::ScratchFolder;
+using fisherkit::test_support::write_file;
 using ::testing::HasSubstr;
 using Json = nlohmann::ordered_json;
 

@@ -26,7 +26,10 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kTool = std::string(FISHERKIT_BIN_DIR) + "/bench_inversion";
-const fs::path kRoot = fs::temp_directory_path() / "fisherkit_test_bench_inversion";
+// One folder per build tree, so test runs of two builds (say, a sanitizer build) never meet.
+const fs::path kRoot =
+    fs::temp_directory_path() /
+    ("fisherkit_test_bench_inversion_" + std::to_string(std::hash<std::string>{}(kTool)));
 
 int run(const std::string& args, const fs::path& stderr_file) {
   const std::string cmd = kTool + " " + args + " >/dev/null 2>" + stderr_file.string();

@@ -1,5 +1,6 @@
 // per_update.csv and eigen.csv: the contract with the analysis library.
 #include "fisherkit/bench/study_files.hpp"
+#include "fisherkit/test_support/scratch_folder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,14 +20,9 @@ std::vector<std::string> lines_of(const std::filesystem::path& p) {
   return lines;
 }
 
-std::filesystem::path fresh_folder(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("fisherkit_bench_" + name);
-  std::filesystem::remove_all(dir);
-  return dir / "nested";
-}
-
 TEST(StudyFiles, HeadersAreTheContractColumns) {
-  const auto dir = fresh_folder("headers");
+  const fisherkit::test_support::ScratchFolder scratch("bench");
+  const auto dir = scratch / "nested";
   { StudyFiles files(dir); }
   EXPECT_EQ(lines_of(dir / "per_update.csv"),
             std::vector<std::string>{"update,episode,method,step_norm,angle_to_exact,"
@@ -39,7 +35,8 @@ TEST(StudyFiles, HeadersAreTheContractColumns) {
 }
 
 TEST(StudyFiles, RowsRoundTripAndAreFlushedAsWritten) {
-  const auto dir = fresh_folder("rows");
+  const fisherkit::test_support::ScratchFolder scratch("bench");
+  const auto dir = scratch / "nested";
   StudyFiles files(dir);
   UpdateReport r;
   r.update = 41;

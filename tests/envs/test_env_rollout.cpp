@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fisherkit/test_support/run_tool.hpp"
 #include "golden_trajectory.hpp"
 
 namespace fisherkit::envs {
@@ -19,38 +20,10 @@ namespace {
 using testing::GoldenCase;
 using ::testing::HasSubstr;
 
-struct ProcessResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// A temporary file name of this process alone (CTest runs the tests in parallel).
-std::string temp_path(const std::string& stem) {
-  return ::testing::TempDir() + "fisherkit_" + stem + "_" + std::to_string(getpid()) + ".txt";
-}
+using ProcessResult = fisherkit::test_support::ToolRun;
 
 ProcessResult run_rollout(const std::vector<std::string>& args) {
-  const std::string err_path = temp_path("env_rollout_stderr");
-  std::string cmd = shell_quote(std::string(FISHERKIT_BIN_DIR) + "/env_rollout");
-  for (const auto& a : args) cmd += " " + shell_quote(a);
-  cmd += " 2>" + shell_quote(err_path);
-  ProcessResult run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) run.out.append(buf, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = testing::read_file_bytes(err_path);
-  std::remove(err_path.c_str());
-  return run;
+  return fisherkit::test_support::run_tool("env_rollout", args);
 }
 
 std::vector<std::string> lines(const std::string& text) {
@@ -102,7 +75,8 @@ TEST_P(EnvRolloutGolden, ReadsTheSameActionsFromAFile) {
   const GoldenCase& c = GetParam();
   std::string text = action_list(c);
   for (char& ch : text) ch = ch == ',' ? '\n' : ch;  // one action per line
-  const std::string path = temp_path("env_rollout_actions");
+  const fisherkit::test_support::ScratchFolder scratch("envs");
+  const std::string path = (scratch / "actions.txt").string();
   std::ofstream(path) << text << "\n";
   const ProcessResult run =
       run_rollout({"--env", c.gym_id(), "--state", state_arg(c), "--actions-file", path});

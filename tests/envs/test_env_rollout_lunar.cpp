@@ -13,6 +13,7 @@
 
 #include "fisherkit/envs/lunar_lander.hpp"
 #include "fisherkit/envs/lunar_lander_heuristic.hpp"
+#include "fisherkit/test_support/run_tool.hpp"
 #include "golden_trajectory.hpp"
 
 namespace fisherkit::envs {
@@ -20,27 +21,10 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct ProcessResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using ProcessResult = fisherkit::test_support::ToolRun;
 
 ProcessResult run_rollout(const std::string& args) {
-  const std::string err_path =
-      ::testing::TempDir() + "env_rollout_lunar_stderr_" + std::to_string(getpid()) + ".txt";
-  std::string cmd = "'";
-  cmd += FISHERKIT_BIN_DIR;
-  cmd += "/env_rollout' " + args + " 2>'" + err_path + "'";
-  ProcessResult run;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) run.out.append(buf, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = testing::read_file_bytes(err_path);
-  return run;
+  return fisherkit::test_support::run_tool("env_rollout", fisherkit::test_support::words(args));
 }
 
 std::vector<std::vector<std::string>> rows(const std::string& text) {

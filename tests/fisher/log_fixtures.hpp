@@ -95,13 +95,4 @@ inline void expect_same_snapshot(const Snapshot& a, const Snapshot& b) {
   EXPECT_EQ(x.stats.seconds, y.stats.seconds);
 }
 
-/// A fresh directory for this test process (removed by the caller's fixture).
-inline std::filesystem::path scratch_dir(const std::string& tag) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("fisherkit_" + tag + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 }  // namespace fisherkit::fisher::testing

@@ -3,6 +3,7 @@
 
 #include "fisherkit/fisher/fisher_log.hpp"
 
+#include "fisherkit/test_support/scratch_folder.hpp"
 #include "log_fixtures.hpp"
 
 #include <gmock/gmock.h>
@@ -35,8 +36,6 @@ namespace fs = std::filesystem;
 
 class FisherLogTest : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = testing::scratch_dir("fisher_log"); }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
   // A complete log of `count` snapshots.
@@ -58,7 +57,7 @@ class FisherLogTest : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
+  fisherkit::test_support::ScratchFolder dir_{"fisher_log"};
   Mlp net_{test_header().spec};
 };
 

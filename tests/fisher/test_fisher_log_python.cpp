@@ -4,6 +4,7 @@
 
 #include "fisherkit/fisher/fisher_log.hpp"
 
+#include "fisherkit/test_support/scratch_folder.hpp"
 #include "log_fixtures.hpp"
 
 #include <gtest/gtest.h>
@@ -40,9 +41,7 @@ struct PythonCase {
 
 class ReadmePythonSnippet : public ::testing::TestWithParam<PythonCase> {
  protected:
-  void SetUp() override { dir_ = testing::scratch_dir("fisher_python"); }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  fisherkit::test_support::ScratchFolder dir_{"fisher_python"};
 };
 
 TEST_P(ReadmePythonSnippet, RecomputesTheFisherVectorProduct) {

@@ -3,11 +3,10 @@
 #include "fisherkit/solvers/matrix_market.hpp"
 
 #include "exact_problems.hpp"
+#include "fisherkit/test_support/run_tool.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -22,36 +21,18 @@ using ::testing::HasSubstr;
 
 namespace {
 
-struct ToolRun {
-  int exit_code;
-  std::string stderr_text;
-};
+using fisherkit::test_support::ToolRun;
 
 class FisherSolve : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("fisherkit_fisher_solve_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   static std::string golden(const std::string& c, const std::string& file) {
     return kGoldenSolvers + c + "/" + file;
   }
 
-  ToolRun run(const std::string& arguments) const {
-    const std::string err = path("stderr.txt");
-    const std::string command =
-        std::string(FISHERKIT_BIN_DIR) + "/fisher_solve " + arguments + " > /dev/null 2> " + err;
-    const int status = std::system(command.c_str());
-    std::ifstream in(err);
-    std::stringstream s;
-    s << in.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  static ToolRun run(const std::string& arguments) {
+    return fisherkit::test_support::run_tool("fisher_solve",
+                                             fisherkit::test_support::words(arguments));
   }
 
   std::string read(const std::string& file) const {
@@ -61,7 +42,7 @@ class FisherSolve : public ::testing::Test {
     return s.str();
   }
 
-  fs::path dir_;
+  fisherkit::test_support::ScratchFolder dir_{"fisher_solve"};
 };
 
 TEST_F(FisherSolve, SolvesAGoldenSystemWithEverySolverAndWritesARoundTrippingX) {
@@ -72,8 +53,8 @@ TEST_F(FisherSolve, SolvesAGoldenSystemWithEverySolverAndWritesARoundTrippingX) 
     const auto r =
         run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") + " --solver " +
             solver + " --rtol 1e-12 --out " + path("x.mtx") + " --summary " + path("s.json"));
-    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-    EXPECT_THAT(r.stderr_text, HasSubstr("solved_rtol"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("solved_rtol"));
     const Vector x = read_matrix_market_vector(path("x.mtx"));
     EXPECT_LE(relative_error(x, xstar), 1e-9);
     const std::string summary = read(path("s.json"));
@@ -103,7 +84,7 @@ TEST_F(FisherSolve, WoodburyFromTheFactorWithDamping) {
   const auto r = run("--factor " + golden(c, "J.mtx") + " --rhs " + golden(c, "b.mtx") +
                      " --solver woodbury --damping 1e-4 --out " + path("x.mtx") + " --summary " +
                      path("s.json"));
-  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_LE(relative_error(read_matrix_market_vector(path("x.mtx")),
                            read_matrix_market_vector(golden(c, "x.mtx"))),
             1e-8);
@@ -117,8 +98,8 @@ TEST_F(FisherSolve, ASingularMatrixGivesExitOneAndNoX) {
     const auto r =
         run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") + " --solver " +
             solver + " --out " + path("x.mtx") + " --summary " + path("s.json"));
-    EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
-    EXPECT_THAT(r.stderr_text, HasSubstr("no solution"));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("no solution"));
     EXPECT_FALSE(fs::exists(path("x.mtx")));
     EXPECT_THAT(read(path("s.json")), HasSubstr("\"found_solution\": false"));
   }
@@ -128,7 +109,7 @@ TEST_F(FisherSolve, TheMinimumLengthSolutionOfASingularSystemIsASolution) {
   const std::string c = "c06_neumann_laplacian_n500";
   const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
                      " --solver eigen --out " + path("x.mtx"));
-  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_LE(relative_error(read_matrix_market_vector(path("x.mtx")),
                            read_matrix_market_vector(golden(c, "x.mtx"))),
             1e-6);
@@ -138,8 +119,8 @@ TEST_F(FisherSolve, AnIterationCapGivesExitOne) {
   const std::string c = "c06_neumann_laplacian_n500";
   const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
                      " --solver cg --maxit 3 --out " + path("x.mtx"));
-  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
-  EXPECT_THAT(r.stderr_text, HasSubstr("max_iterations"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("max_iterations"));
 }
 
 TEST_F(FisherSolve, AWarmStartWithTheExactSolutionNeedsNoIterations) {
@@ -147,7 +128,7 @@ TEST_F(FisherSolve, AWarmStartWithTheExactSolutionNeedsNoIterations) {
   const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
                      " --solver minres-qlp --rtol 1e-8 --x0 " + golden(c, "x.mtx") + " --out " +
                      path("x.mtx") + " --summary " + path("s.json"));
-  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(read(path("s.json")), HasSubstr("\"iterations\": 0"));
 }
 
@@ -158,7 +139,7 @@ TEST_F(FisherSolve, NanInTheMatrixIsBadInputWithExitTwo) {
     const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
                        " --solver " + solver + " --out " + path("x.mtx"));
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_THAT(r.stderr_text, HasSubstr("bad input"));
+    EXPECT_THAT(r.err, HasSubstr("bad input"));
     EXPECT_FALSE(fs::exists(path("x.mtx")));
   }
 }
@@ -200,8 +181,8 @@ TEST_F(FisherSolve, BadOptionsAndFilesGiveExitTwoWithAMessage) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.arguments);
     const auto r = run(c.arguments);
-    EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
-    EXPECT_THAT(r.stderr_text, HasSubstr(c.message));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message));
     EXPECT_FALSE(fs::exists(path("x.mtx")));
   }
 }

@@ -1,6 +1,7 @@
 // Matrix Market reading and writing: the formats of ../shared/golden/solvers, round trips, and a
 // clear error (file and line) for every kind of corrupt file.
 #include "fisherkit/solvers/matrix_market.hpp"
+#include "fisherkit/test_support/scratch_folder.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,14 +23,6 @@ const std::string kGolden = std::string(FISHERKIT_SHARED_DIR) + "/golden/solvers
 
 class MatrixMarketTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("fisherkit_mm_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::string file(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();
     std::ofstream(path) << text;
@@ -49,7 +42,7 @@ class MatrixMarketTest : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
+  fisherkit::test_support::ScratchFolder dir_{"matrix_market"};
 };
 
 TEST_F(MatrixMarketTest, ReadsASymmetricArrayStoringTheLowerTriangle) {
