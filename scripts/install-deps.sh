@@ -15,7 +15,7 @@ packages=(
   libcli11-dev           # command-line parsing
   nlohmann-json3-dev     # JSON summaries and configs
   gnuplot-nox            # figures (PNG, SVG)
-  python3 python3-numpy python3-h5py  # tests that read our files the way a Python user would
+  python3 python3-numpy python3-h5py python3-pandas  # tests that read our files as a Python user does
 )
 
 missing=()

@@ -1,6 +1,7 @@
 // bench_inversion end to end on a short run (10 episodes, every 5th update, fixed seed): the files
 // of the analysis contract, what the study must show, the replay of its own log, bad options.
 #include <fisherkit/fisher/fisher_log.hpp>
+#include <fisherkit/test_support/run_tool.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -31,10 +32,24 @@ const fs::path kRoot =
     fs::temp_directory_path() /
     ("fisherkit_test_bench_inversion_" + std::to_string(std::hash<std::string>{}(kTool)));
 
-int run(const std::string& args, const fs::path& stderr_file) {
-  const std::string cmd = kTool + " " + args + " >/dev/null 2>" + stderr_file.string();
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+using fisherkit::test_support::ScratchFolder;
+using fisherkit::test_support::ToolRun;
+using fisherkit::test_support::write_file;
+
+ToolRun run(const std::string& args) {
+  return fisherkit::test_support::run_tool("bench_inversion", fisherkit::test_support::words(args));
+}
+
+// The python block of the README section headed `heading`, or "" if there is none.
+std::string readme_python_block(const std::string& heading) {
+  std::ifstream in(std::string(FISHERKIT_SOURCE_DIR) + "/README.md");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto section = text.find(heading);
+  const std::string fence = "```python\n";
+  const auto start = section == std::string::npos ? section : text.find(fence, section);
+  const auto end = start == std::string::npos ? start : text.find("\n```", start + fence.size());
+  if (end == std::string::npos) return "";
+  return text.substr(start + fence.size(), end - start - fence.size() + 1);
 }
 
 struct Csv {
@@ -83,11 +98,10 @@ class BenchInversion : public ::testing::Test {
     if (!marker_in || old_stamp != stamp) {
       fs::remove_all(kRoot / "live");
       fs::remove_all(kRoot / "replay");
-      live_status = run("--episodes 10 --every 5 --seed 3 --out " + live().string(),
-                        kRoot / "live_stderr.txt");
+      live_status = run("--episodes 10 --every 5 --seed 3 --out " + live().string()).exit_code;
       replay_status = run("--replay " + (live() / "fisher.h5").string() + " --no-figures --out " +
-                              (kRoot / "replay").string(),
-                          kRoot / "replay_stderr.txt");
+                          (kRoot / "replay").string())
+                          .exit_code;
       std::ofstream(kRoot / "stamp.txt") << stamp << ' ' << live_status << ' ' << replay_status;
     }
     ::flock(fd, LOCK_UN);
@@ -225,27 +239,42 @@ TEST_F(BenchInversion, ReplayOfItsOwnLogReproducesEveryMetricButTime) {
   EXPECT_EQ(run["stepper"], "cg");
 }
 
+// The README's "Opening the outputs in Python" block, run verbatim with the system's python3
+// (numpy, pandas, h5py) in a folder laid out as it assumes: results/inversion from this run, and
+// runs/qlp-1 from a short `ngdqn train`.
+TEST_F(BenchInversion, TheReadmePythonBlockOpensTheOutputs) {
+  ASSERT_EQ(live_status, 0);
+  const std::string code = readme_python_block("### Opening the outputs in Python");
+  ASSERT_FALSE(code.empty()) << "README.md has no python block under 'Opening the outputs'";
+  const ScratchFolder dir("bench");
+  write_file(dir / "open_outputs.py", code);
+  fs::create_directories(dir / "results");
+  fs::create_directory_symlink(live(), dir / "results" / "inversion");
+  const ToolRun train = fisherkit::test_support::run_tool(
+      "ngdqn", {"train", "--preset", "ngdqn-minresqlp", "--env", "CartPole-v0", "--episodes", "3",
+                "--seed", "1", "--progress", "none", "--out", (dir / "runs" / "qlp-1").string()});
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  const ToolRun py = fisherkit::test_support::run_program("/usr/bin/python3", {"open_outputs.py"},
+                                                          dir.path().string());
+  ASSERT_EQ(py.exit_code, 0) << py.err;
+  for (const char* method : {"cg", "minres-qlp", "gauss-jordan", "cholesky", "cholmod", "woodbury"})
+    EXPECT_NE(py.out.find(method), std::string::npos) << method << " missing from\n" << py.out;
+  EXPECT_NE(py.out.find("CartPole-v0"), std::string::npos) << py.out;  // the log's attributes
+}
+
 class BadOptions : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadOptions, ExitWithStatusTwoAndWriteNothing) {
-  // Each case has its own files: CTest may run the cases in parallel.
-  const std::string tag = "bad" + std::to_string(std::hash<std::string>{}(GetParam()));
-  const fs::path dir = kRoot / tag;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  {
-    std::ofstream junk(dir / "junk.h5");
-    junk << "not an HDF5 file\n";
-  }
+  const ScratchFolder dir("bench");
+  write_file(dir / "junk.h5", "not an HDF5 file\n");
   std::string args = GetParam();
   for (std::size_t at; (at = args.find("JUNK")) != std::string::npos;)
     args.replace(at, 4, (dir / "junk.h5").string());
   const fs::path out = dir / "out";
-  EXPECT_EQ(run(args + " --out " + out.string(), dir / "stderr.txt"), 2) << args;
+  const ToolRun r = run(args + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << args;
   EXPECT_FALSE(fs::exists(out)) << args;
-  std::ifstream err(dir / "stderr.txt");
-  const std::string message((std::istreambuf_iterator<char>(err)), {});
-  EXPECT_NE(message.find("bench_inversion"), std::string::npos) << message;
+  EXPECT_NE(r.err.find("bench_inversion"), std::string::npos) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Cli, BadOptions,

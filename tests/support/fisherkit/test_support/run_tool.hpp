@@ -39,9 +39,11 @@ inline std::string tool_path(const std::string& tool) {
   return std::string(FISHERKIT_BIN_DIR) + "/" + tool;
 }
 
-/// Starts `program` with `args`, stdout to `out_file` and stderr to `err_file` (empty: /dev/null).
+/// Starts `program` with `args`, stdout to `out_file` and stderr to `err_file` (empty: /dev/null),
+/// in `working_dir` (empty: this process's).
 inline pid_t spawn_program(const std::string& program, const std::vector<std::string>& args,
-                           const std::string& out_file, const std::string& err_file) {
+                           const std::string& out_file, const std::string& err_file,
+                           const std::string& working_dir = "") {
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -53,6 +55,7 @@ inline pid_t spawn_program(const std::string& program, const std::vector<std::st
     };
     redirect(out_file, 1);
     redirect(err_file, 2);
+    if (!working_dir.empty() && ::chdir(working_dir.c_str()) != 0) ::_exit(126);
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(program.c_str()));
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -75,12 +78,13 @@ inline ToolRun wait_for(pid_t pid) {
   return r;
 }
 
-/// Runs `program` (a full path) to completion and captures what it wrote.
-inline ToolRun run_program(const std::string& program, const std::vector<std::string>& args) {
+/// Runs `program` (a full path) to completion in `working_dir` and captures what it wrote.
+inline ToolRun run_program(const std::string& program, const std::vector<std::string>& args,
+                           const std::string& working_dir = "") {
   const auto base = std::filesystem::temp_directory_path() /
                     ("fisherkit_run_" + current_test_slug() + "_" + std::to_string(::getpid()));
   const std::string out_file = base.string() + ".out", err_file = base.string() + ".err";
-  ToolRun r = wait_for(spawn_program(program, args, out_file, err_file));
+  ToolRun r = wait_for(spawn_program(program, args, out_file, err_file, working_dir));
   r.out = read_file(out_file);
   r.err = read_file(err_file);
   std::filesystem::remove(out_file);
