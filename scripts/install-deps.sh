@@ -10,6 +10,7 @@ packages=(
   libopenblas-dev        # BLAS/LAPACK behind CHOLMOD
   libgtest-dev libgmock-dev  # unit tests
   libbenchmark-dev       # Google Benchmark suites
+  libbenchmark-tools python3-scipy  # Google Benchmark's compare.py, which must read our JSON
   libhdf5-dev            # the Fisher log
   libbox2d-dev           # LunarLander physics (Box2D 2.4.1)
   libcli11-dev           # command-line parsing

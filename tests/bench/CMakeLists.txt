@@ -6,7 +6,6 @@ foreach(src ${FISHERKIT_BENCH_TESTS})
   fisherkit_add_test(NAME bench_${stem} SOURCES ${src} LIBS fisherkit::bench)
 endforeach()
 
-# The end-to-end test runs the tool: build it first.
-if(TARGET bench_inversion AND TARGET bench_bench_inversion)
-  add_dependencies(bench_bench_inversion bench_inversion)
-endif()
+# The end-to-end tests run the tools (and a short `ngdqn train`): build them first.
+add_dependencies(bench_bench_inversion bench_inversion ngdqn)
+add_dependencies(bench_bench_solvers bench_solvers ngdqn)
