@@ -9,3 +9,4 @@ endforeach()
 # The end-to-end tests run the tools (and a short `ngdqn train`): build them first.
 add_dependencies(bench_bench_inversion bench_inversion ngdqn)
 add_dependencies(bench_bench_solvers bench_solvers ngdqn)
+add_dependencies(bench_benchmark_suites bench_solvers bench_fisher bench_envs)
