@@ -8,6 +8,7 @@
 #include "fisherkit/solvers/woodbury.hpp"
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 
 namespace fisherkit::agent {
@@ -21,6 +22,10 @@ struct NaturalGradientSolver::Impl {
   solvers::CgOptions cg_options;
   solvers::CgWorkspace cg_ws;
   Eigen::MatrixXd jacobian;
+  // CHOLMOD's symbolic analysis of J's pattern. A network's Jacobian is dense, so the pattern of
+  // one update is the pattern of the next: the analysis is done once per shape, not per update.
+  std::optional<solvers::CholmodCholesky> cholmod;
+  Eigen::Index cholmod_rows = -1;
 };
 
 namespace {
@@ -106,10 +111,15 @@ void NaturalGradientSolver::solve(const fisher::FisherOperator& fisher, const Ei
     }
     case Method::cholmod: {
       const auto t0 = std::chrono::steady_clock::now();
-      // J changes with every batch, so each update pays one symbolic analysis.
       s.jacobian = fisher.jacobian();
-      auto chol = solvers::CholmodCholesky::from_factor(s.jacobian, fisher.scale());
-      result = chol.solve(g, damping);
+      if (s.cholmod && s.cholmod_rows == s.jacobian.rows() &&
+          s.cholmod->size() == s.jacobian.cols()) {
+        s.cholmod->replace_factor(s.jacobian, fisher.scale());
+      } else {
+        s.cholmod.emplace(solvers::CholmodCholesky::from_factor(s.jacobian, fisher.scale()));
+        s.cholmod_rows = s.jacobian.rows();
+      }
+      result = s.cholmod->solve(g, damping);
       result.stats.seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return;

@@ -194,6 +194,36 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
   EXPECT_GT(checked, 0);
 }
 
+// One solver per method kept for a whole run, as the trainer keeps its own: what each method
+// reuses across updates (workspaces, CHOLMOD's symbolic analysis) never carries one update's system
+// into the next.
+TEST(NaturalGradientSolver, ASolverKeptAcrossUpdatesSolvesEachUpdatesSystem) {
+  const std::vector<std::string> methods = {"minres-qlp",   "cg",      "cholesky",
+                                            "gauss-jordan", "cholmod", "woodbury"};
+  std::vector<NaturalGradientSolver> kept;
+  for (const auto& m : methods) kept.emplace_back(NaturalGradientSolverOptions{m, 1e-10, 500});
+  Trainer t(small("ngdqn-minresqlp"));
+  int checked = 0;
+  t.set_update_observer([&](const UpdateView& v) {
+    if (v.update % 7 != 0) return;
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      fisherkit::solvers::SolveResult r;
+      kept[i].solve(v.fisher, v.grad, v.damping, r);
+      NaturalGradientSolver fresh({methods[i], 1e-10, 500});
+      fisherkit::solvers::SolveResult f;
+      fresh.solve(v.fisher, v.grad, v.damping, f);
+      EXPECT_LE((r.x - f.x).norm(), 1e-12 * f.x.norm()) << methods[i] << " at " << v.update;
+      Eigen::VectorXd fx(v.grad.size());
+      v.fisher.apply(r.x, fx);
+      EXPECT_LT((fx + v.damping * r.x - v.grad).norm() / v.grad.norm(), 1e-8)
+          << methods[i] << " at update " << v.update;
+    }
+    ++checked;
+  });
+  t.run(5);
+  EXPECT_GT(checked, 2);
+}
+
 TEST(NaturalGradientSolver, RejectsUnknownMethodsAndBadOptions) {
   EXPECT_THROW(NaturalGradientSolver({"qr", 1e-4, 30}), std::invalid_argument);
   EXPECT_THROW(NaturalGradientSolver({"cg", 0.0, 30}), std::invalid_argument);
