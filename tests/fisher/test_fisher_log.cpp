@@ -106,6 +106,19 @@ TEST_F(FisherLogTest, SnapshotRebuildsTheExactOperatorGradientAndDamping) {
   EXPECT_EQ(back.damping, orig.damping);
 }
 
+TEST_F(FisherLogTest, ReopeningEveryFewSnapshotsKeepsThemAll) {
+  const std::string p = path("reopen.h5");
+  {
+    FisherLogWriterOptions options;
+    options.reopen_every = 2;
+    FisherLogWriter w(p, test_header(), options);
+    for (int i = 0; i < 5; ++i) w.append(make_snapshot(net_, i));
+  }
+  const FisherLogReader r(p);
+  ASSERT_EQ(r.count(), 5);
+  for (int i = 0; i < 5; ++i) expect_same_snapshot(r.read(i), make_snapshot(net_, i));
+}
+
 TEST_F(FisherLogTest, InvalidSnapshotIsRejectedAndTheFileStaysReadable) {
   const std::string p = path("bad.h5");
   {
@@ -127,24 +140,22 @@ TEST_F(FisherLogTest, InvalidSnapshotIsRejectedAndTheFileStaysReadable) {
   expect_same_snapshot(r.read(1), make_snapshot(net_, 1));
 }
 
-// What a writer killed inside an append leaves: rows of the new snapshot in some columns, and
-// no commit row for it. The reader counts committed snapshots only.
-TEST_F(FisherLogTest, RowsWithoutACommitRowAreIgnored) {
+TEST_F(FisherLogTest, HalfWrittenTrailingSnapshotIsIgnored) {
   const std::string p = write_log("half.h5", 3);
   {
+    // What a writer killed inside append could leave: a group with some datasets, no attributes.
     const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0);
-    for (const char* column : {"/snapshots/theta", "/snapshots/grad", "/snapshots/damping"}) {
-      const hid_t d = H5Dopen2(f, column, H5P_DEFAULT);
-      ASSERT_GE(d, 0) << column;
-      hsize_t dims[2] = {0, 0};
-      const hid_t space = H5Dget_space(d);
-      H5Sget_simple_extent_dims(space, dims, nullptr);
-      H5Sclose(space);
-      ++dims[0];
-      ASSERT_GE(H5Dset_extent(d, dims), 0) << column;
-      H5Dclose(d);
-    }
+    const hid_t g = H5Gcreate2(f, "/snapshots/3", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(g, 0);
+    const hsize_t dims[1] = {static_cast<hsize_t>(net_.num_params())};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t d =
+        H5Dcreate2(g, "theta", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Gclose(g);
     H5Fclose(f);
   }
   const FisherLogReader r(p);
@@ -156,7 +167,7 @@ TEST_F(FisherLogTest, RowsWithoutACommitRowAreIgnored) {
 // written, its commit not yet flushed) it tells the parent and waits, and the parent SIGKILLs it.
 // Every snapshot before `stop_at` must read back, and the half-written one must not appear.
 TEST_F(FisherLogTest, SigkillInsideAppendKeepsEveryCompletedSnapshot) {
-  for (std::int64_t stop_at : {0, 1, 4, 9}) {
+  for (std::int64_t stop_at : {0, 1, 3, 4, 9}) {  // reopen_every = 4: also right after a reopen
     SCOPED_TRACE(stop_at);
     const std::string p = path("killed_" + std::to_string(stop_at) + ".h5");
     int to_parent[2];
@@ -167,6 +178,7 @@ TEST_F(FisherLogTest, SigkillInsideAppendKeepsEveryCompletedSnapshot) {
       ::close(to_parent[0]);
       try {
         FisherLogWriterOptions options;
+        options.reopen_every = 4;
         options.before_commit = [&](std::int64_t index) {
           if (index != stop_at) return;
           const char stopped = 1;
@@ -222,11 +234,6 @@ TEST_F(FisherLogTest, SigkillBetweenAppendsKeepsEverySnapshot) {
   char byte = 0;
   const bool done = ::read(to_parent[0], &byte, 1) == 1;
   ::close(to_parent[0]);
-  if (done) {  // the writer is alive with the file open: a reader may follow it
-    const FisherLogReader live(p);
-    EXPECT_EQ(live.count(), written);
-    expect_same_snapshot(live.read(written - 1), make_snapshot(net_, written - 1));
-  }
   ASSERT_EQ(::kill(child, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);
@@ -291,17 +298,17 @@ TEST_F(FisherLogTest, CorruptBytesNeverCrashTheReader) {
 }
 
 TEST_F(FisherLogTest, WrongFormatVersionIsRejected) {
-  const std::string p = write_log("v3.h5", 1);
+  const std::string p = write_log("v2.h5", 1);
   {
     const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0);
     const hid_t a = H5Aopen(f, "format_version", H5P_DEFAULT);
-    const int version = 3;
+    const int version = 2;
     ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT, &version), 0);
     H5Aclose(a);
     H5Fclose(f);
   }
-  EXPECT_THAT(open_error(p), AllOf(HasSubstr(p), HasSubstr("unsupported format_version 3")));
+  EXPECT_THAT(open_error(p), AllOf(HasSubstr(p), HasSubstr("unsupported format_version 2")));
 }
 
 TEST_F(FisherLogTest, MissingHeaderAttributeIsNamed) {
@@ -315,60 +322,20 @@ TEST_F(FisherLogTest, MissingHeaderAttributeIsNamed) {
   EXPECT_THAT(open_error(p), HasSubstr("missing attribute 'layers'"));
 }
 
-TEST_F(FisherLogTest, AColumnOfTheWrongShapeIsNamed) {
+TEST_F(FisherLogTest, DatasetOfTheWrongShapeIsNamed) {
   const std::string p = write_log("shape.h5", 2);
   {
     const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0);
-    ASSERT_GE(H5Ldelete(f, "/snapshots/grad", H5P_DEFAULT), 0);
-    const hsize_t dims[2] = {2, 5};
-    const hid_t space = H5Screate_simple(2, dims, nullptr);
-    const double zeros[10] = {};
-    const hid_t d = H5Dcreate2(f, "/snapshots/grad", H5T_IEEE_F64LE, space, H5P_DEFAULT,
+    ASSERT_GE(H5Ldelete(f, "/snapshots/1/grad", H5P_DEFAULT), 0);
+    const hsize_t dims[1] = {5};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const double zeros[5] = {};
+    const hid_t d = H5Dcreate2(f, "/snapshots/1/grad", H5T_IEEE_F64LE, space, H5P_DEFAULT,
                                H5P_DEFAULT, H5P_DEFAULT);
     ASSERT_GE(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros), 0);
     H5Dclose(d);
     H5Sclose(space);
-    H5Fclose(f);
-  }
-  EXPECT_THAT(open_error(p), AllOf(HasSubstr(p), HasSubstr("'grad'"), HasSubstr("5 columns")));
-}
-
-TEST_F(FisherLogTest, AColumnShorterThanTheCommitRecordIsNamed) {
-  const std::string p = write_log("short.h5", 3);
-  {
-    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(f, 0);
-    const hid_t d = H5Dopen2(f, "/snapshots/solve/rnorm", H5P_DEFAULT);
-    const hsize_t dims[1] = {1};
-    ASSERT_GE(H5Dset_extent(d, dims), 0);
-    H5Dclose(d);
-    H5Fclose(f);
-  }
-  EXPECT_THAT(open_error(p),
-              AllOf(HasSubstr("'rnorm' has 1 rows"), HasSubstr("3 snapshots are committed")));
-}
-
-TEST_F(FisherLogTest, AMissingColumnIsNamed) {
-  const std::string p = write_log("missing.h5", 2);
-  {
-    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(f, 0);
-    ASSERT_GE(H5Ldelete(f, "/snapshots/batch_size", H5P_DEFAULT), 0);
-    H5Fclose(f);
-  }
-  EXPECT_THAT(open_error(p), HasSubstr("missing dataset 'batch_size'"));
-}
-
-TEST_F(FisherLogTest, ABatchOutsideTheStoredSamplesIsNamed) {
-  const std::string p = write_log("batch.h5", 2);
-  {
-    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(f, 0);
-    const hid_t d = H5Dopen2(f, "/snapshots/batch_start", H5P_DEFAULT);
-    const std::int64_t starts[2] = {0, 1000000};
-    ASSERT_GE(H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, starts), 0);
-    H5Dclose(d);
     H5Fclose(f);
   }
   const FisherLogReader r(p);
@@ -377,26 +344,9 @@ TEST_F(FisherLogTest, ABatchOutsideTheStoredSamplesIsNamed) {
     r.read(1);
     ADD_FAILURE() << "no error";
   } catch (const FisherLogError& e) {
-    EXPECT_THAT(std::string(e.what()), AllOf(HasSubstr("snapshot 1"), HasSubstr("samples [")));
+    EXPECT_THAT(std::string(e.what()),
+                AllOf(HasSubstr("snapshot 1"), HasSubstr("'grad'"), HasSubstr("5 elements")));
   }
-}
-
-TEST_F(FisherLogTest, ALogOfTheFirstFormatIsNamedAsSuch) {
-  // Format 1 kept one group per snapshot; its files open, and the version is what is refused.
-  const std::string p = path("v1.h5");
-  {
-    const hid_t f = H5Fcreate(p.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    ASSERT_GE(f, 0);
-    const hid_t space = H5Screate(H5S_SCALAR);
-    const hid_t a = H5Acreate2(f, "format_version", H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT);
-    const int version = 1;
-    ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT, &version), 0);
-    H5Aclose(a);
-    H5Sclose(space);
-    H5Gclose(H5Gcreate2(f, "/snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-    H5Fclose(f);
-  }
-  EXPECT_THAT(open_error(p), AllOf(HasSubstr(p), HasSubstr("unsupported format_version 1")));
 }
 
 }  // namespace

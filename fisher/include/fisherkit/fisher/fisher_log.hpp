@@ -1,25 +1,29 @@
 #pragma once
 // The Fisher log: one HDF5 file per run recording, at chosen updates, everything needed to
-// rebuild the Fisher system (F + d I) x = g exactly. Format 2 stores the snapshots as columns,
-// one row per snapshot (the layout is documented in the README, "Reading the Fisher log from
-// Python"):
+// rebuild the Fisher system (F + d I) x = g exactly (the layout is documented in the README,
+// "Reading the Fisher log from Python"):
 //
-//   /                    attributes format_version (2), layers (int array), activation ("tanh"
-//                        or "relu"), beta (double), env (string), seed (uint64)
-//   /snapshots/          theta, grad (k × p); damping, learning_rate, update, episode (k);
-//                        batch_start, batch_size (k) locating each batch in states
-//                        (N × inputs), actions and targets (N); committed (k)
-//   /snapshots/solve/    present (k, 0 or 1), x (k × p), solver, status, message (k strings),
-//                        iterations, minres_iterations, qlp_iterations, operator_applications,
-//                        rnorm, arnorm, xnorm, anorm, acond, true_residual_norm, seconds (k)
+//   /                  attributes format_version (int), layers (int array), activation ("tanh" or
+//                      "relu"), beta (double), env (string), seed (uint64)
+//   /snapshots/<i>     i = 0, 1, 2, … in order; datasets
+//                        theta   (p)            float64, θ in the layout of mlp.hpp
+//                        states  (n × inputs)   float64, one state per row
+//                        actions (n)            int32
+//                        targets (n)            float64, the TD targets y
+//                        grad    (p)            float64, g = ∂L/∂θ of td_loss.hpp
+//                        x       (p, optional)  float64, the step the live solver returned, with
+//                                               attributes solver, status, message, iterations,
+//                                               minres_iterations, qlp_iterations,
+//                                               operator_applications, rnorm, arnorm, xnorm,
+//                                               anorm, acond, true_residual_norm, seconds
+//                      attributes damping, learning_rate (double), update, episode (int64)
 //
-// Crash safety. The writer uses HDF5's single-writer / multiple-reader (SWMR) mode, in which the
-// library orders its metadata writes so that the file is consistent after every one of them.
-// A snapshot's rows are flushed first and its row of `committed` last, so a writer killed at any
-// moment (SIGKILL, power aside) leaves a file in which every snapshot whose append returned, and
-// perhaps the one in progress, reads back whole; the reader counts the rows of `committed`. Such a
-// file stays marked as open for writing: FisherLogReader opens it regardless, h5py needs
-// `h5py.File(path, "r", swmr=True)`. Readers may also follow a log while it is being written.
+// The writer flushes after every snapshot and keeps HDF5 from writing metadata in between, so a
+// writer killed between two flushes (while it writes a snapshot, or idle) leaves a file whose
+// completed snapshots all read back. A snapshot is complete when its attributes (written last)
+// are present; the reader ignores a trailing incomplete group. Limitation: HDF5 1.10 updates the
+// group index in place during the flush itself, so a kill landing inside that flush (a short
+// window per snapshot) can leave an index the reader rejects with a FisherLogError.
 
 #include "fisherkit/fisher/fisher_operator.hpp"
 #include "fisherkit/fisher/mlp.hpp"
@@ -34,7 +38,7 @@
 
 namespace fisherkit::fisher {
 
-inline constexpr int kFisherLogFormatVersion = 2;
+inline constexpr int kFisherLogFormatVersion = 1;
 
 /// Any problem reading or writing a Fisher log; the message names the file and the problem.
 class FisherLogError : public std::runtime_error {
@@ -81,8 +85,11 @@ struct Snapshot {
 solvers::Status status_from_string(const std::string& name);
 
 struct FisherLogWriterOptions {
-  /// Called inside append with the snapshot's index once its rows are in the file and before its
-  /// commit row is written; empty by default. For fault-injection tests (the SIGKILL test stops
+  /// Close and reopen the file after this many snapshots, so HDF5's metadata cache (kept from
+  /// writing between flushes) does not grow without bound.
+  int reopen_every = 256;
+  /// Called inside append with the snapshot's index once its data is written and before the
+  /// flush that commits it; empty by default. For fault-injection tests (the SIGKILL test stops
   /// a writer here) and progress reporting.
   std::function<void(std::int64_t)> before_commit = {};
 };
@@ -96,9 +103,8 @@ class FisherLogWriter {
   FisherLogWriter(const FisherLogWriter&) = delete;
   FisherLogWriter& operator=(const FisherLogWriter&) = delete;
 
-  /// Appends snapshot count() and commits it. Throws std::invalid_argument when the snapshot does
-  /// not fit the header's network (nothing is written), FisherLogError when HDF5 fails (the log
-  /// then ends at the last committed snapshot and further appends throw).
+  /// Appends /snapshots/<count()> and flushes the file. Throws std::invalid_argument when the
+  /// snapshot does not fit the header's network, FisherLogError when HDF5 fails.
   void append(const Snapshot& snapshot);
   std::int64_t count() const { return count_; }
   const std::string& path() const { return path_; }
@@ -114,8 +120,6 @@ class FisherLogWriter {
   FisherLogWriterOptions options_;
   std::unique_ptr<Impl> impl_;
   std::int64_t count_ = 0;
-
-  void write_rows(const Snapshot& snapshot);
 };
 
 class FisherLogReader {
@@ -129,7 +133,7 @@ class FisherLogReader {
 
   const FisherLogHeader& header() const { return header_; }
   const Mlp& network() const { return net_; }
-  /// The number of committed snapshots (one a writer was killed inside is not counted).
+  /// The number of complete snapshots (a trailing half-written group is not counted).
   std::int64_t count() const { return count_; }
   /// Snapshot i, validated against the header. Throws std::out_of_range for i ∉ [0, count()),
   /// FisherLogError for a malformed snapshot.
