@@ -1,6 +1,7 @@
 #include "fisherkit/fisher/fisher_log.hpp"
 
 #include "hdf5_util.hpp"
+#include "ordered_commit_driver.hpp"
 
 #include <sys/stat.h>
 
@@ -13,6 +14,9 @@ using detail::Context;
 using detail::Handle;
 
 namespace {
+
+// The most links HDF5 keeps in a group's header before it moves them to dense storage.
+constexpr unsigned kMaxCompactLinks = 65535;
 
 constexpr const char* kSnapshotAttributes[] = {"damping", "learning_rate", "update", "episode"};
 
@@ -32,12 +36,11 @@ constexpr solvers::Status kAllStatuses[] = {solvers::Status::zero_rhs,
                                             solvers::Status::user_stopped,
                                             solvers::Status::non_finite};
 
-// File access for writing: metadata reaches the disk only at an explicit flush (no evictions).
-// Raw data only ever goes to newly allocated space (the sec2 driver keeps metadata and raw data
-// in separate free lists, and the log never frees raw data), so between two flushes the file on
-// disk is the state of the last flush plus bytes it does not reference. Format 1.8 (checksummed
-// metadata, superblock v2) rather than 1.10, whose superblock v3 marks a file left open by a
-// killed writer as unopenable until `h5clear`.
+// File access for writing. Metadata reaches the file only at an explicit flush (no evictions),
+// and the ordered-commit driver turns each flush into a commit a kill cannot tear: new blocks
+// first, then the superblock, then the few blocks rewritten in place (ordered_commit_driver.hpp).
+// Format 1.8 (checksummed metadata, superblock v2) rather than 1.10, whose superblock v3 marks a
+// file left open by a killed writer as unopenable until `h5clear`.
 Handle writer_access(const Context& c) {
   Handle fapl = c.check(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create file access list");
   c.check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18),
@@ -50,6 +53,9 @@ Handle writer_access(const Context& c) {
   config.flash_incr_mode = H5C_flash_incr__off;
   config.decr_mode = H5C_decr__off;
   c.check(H5Pset_mdc_config(fapl.get(), &config), "cannot configure the metadata cache");
+  const hid_t driver = detail::ordered_commit_driver();
+  if (driver < 0) c.fail_hdf5("cannot register the ordered-commit file driver");
+  c.check(H5Pset_driver(fapl.get(), driver, nullptr), "cannot select the file driver");
   return fapl;
 }
 
@@ -113,6 +119,8 @@ FisherLogWriter::FisherLogWriter(const std::string& path, const FisherLogHeader&
                                 std::to_string(kFisherLogFormatVersion));
   if (options.reopen_every < 1)
     throw std::invalid_argument("FisherLogWriter: reopen_every must be at least 1");
+  if (options.reserved_snapshots < 1 || options.reserved_snapshots > 65535)
+    throw std::invalid_argument("FisherLogWriter: reserved_snapshots must be in [1, 65535]");
   detail::silence_hdf5();
   const Context c{path, ""};
   impl_ = std::make_unique<Impl>();
@@ -126,7 +134,17 @@ FisherLogWriter::FisherLogWriter(const std::string& path, const FisherLogHeader&
   detail::write_attribute(c, root, "beta", header.beta);
   detail::write_attribute(c, root, "env", header.env);
   detail::write_attribute(c, root, "seed", header.seed);
-  impl_->snapshots = c.check(H5Gcreate2(root, "snapshots", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  // /snapshots keeps its links in its own object header ("compact" storage), sized up front for
+  // `reserved_snapshots` of them: adding a snapshot then rewrites that one header, not the B-tree
+  // and heap of "dense" storage, so each commit rewrites a single block in place.
+  Handle gcpl =
+      c.check(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "cannot create a group property list");
+  c.check(H5Pset_link_phase_change(gcpl.get(), kMaxCompactLinks, kMaxCompactLinks - 1),
+          "cannot set the group's link storage");
+  c.check(H5Pset_est_link_info(gcpl.get(), static_cast<unsigned>(options.reserved_snapshots), 6),
+          "cannot size the group's header");
+  c.check(H5Pset_obj_track_times(gcpl.get(), false), "cannot turn off the group's times");
+  impl_->snapshots = c.check(H5Gcreate2(root, "snapshots", H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
                              H5Gclose, "cannot create group /snapshots");
   c.check(H5Fflush(root, H5F_SCOPE_GLOBAL), "cannot flush the file");
 }

@@ -119,6 +119,17 @@ TEST_F(FisherLogTest, ReopeningEveryFewSnapshotsKeepsThemAll) {
   for (int i = 0; i < 5; ++i) expect_same_snapshot(r.read(i), make_snapshot(net_, i));
 }
 
+TEST_F(FisherLogTest, WriterOptionsOutOfRangeAreRefused) {
+  for (const auto& [reopen, reserved] :
+       {std::pair{0, 1024}, std::pair{4, 0}, std::pair{4, 70000}}) {
+    FisherLogWriterOptions options;
+    options.reopen_every = reopen;
+    options.reserved_snapshots = reserved;
+    EXPECT_THROW(FisherLogWriter(path("options.h5"), test_header(), options), std::invalid_argument)
+        << reopen << " " << reserved;
+  }
+}
+
 TEST_F(FisherLogTest, InvalidSnapshotIsRejectedAndTheFileStaysReadable) {
   const std::string p = path("bad.h5");
   {
@@ -234,6 +245,11 @@ TEST_F(FisherLogTest, SigkillBetweenAppendsKeepsEverySnapshot) {
   char byte = 0;
   const bool done = ::read(to_parent[0], &byte, 1) == 1;
   ::close(to_parent[0]);
+  if (done) {  // the writer is alive with the file open: a reader may follow it
+    const FisherLogReader live(p);
+    EXPECT_EQ(live.count(), written);
+    expect_same_snapshot(live.read(written - 1), make_snapshot(net_, written - 1));
+  }
   ASSERT_EQ(::kill(child, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);

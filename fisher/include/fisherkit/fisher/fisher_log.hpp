@@ -18,12 +18,14 @@
 //                                               anorm, acond, true_residual_norm, seconds
 //                      attributes damping, learning_rate (double), update, episode (int64)
 //
-// The writer flushes after every snapshot and keeps HDF5 from writing metadata in between, so a
-// writer killed between two flushes (while it writes a snapshot, or idle) leaves a file whose
-// completed snapshots all read back. A snapshot is complete when its attributes (written last)
-// are present; the reader ignores a trailing incomplete group. Limitation: HDF5 1.10 updates the
-// group index in place during the flush itself, so a kill landing inside that flush (a short
-// window per snapshot) can leave an index the reader rejects with a FisherLogError.
+// Crash safety. HDF5 writes nothing between two flushes (no cache evictions), and the writer's
+// file driver turns each flush into an ordered commit: the blocks the file has never held first,
+// then its length and the superblock, then the one block rewritten in place, /snapshots' header,
+// where the group keeps its links (ordered_commit_driver.hpp in the sources). A writer killed at
+// any moment, even inside that flush, therefore leaves a file in which every snapshot whose
+// append had returned reads back; the one in progress may or may not. A snapshot is complete when
+// its attributes (written last) are present; the reader ignores a trailing incomplete group.
+// tests/fisher/test_fisher_log_crash.cpp stops a writer before each of its writes in turn.
 
 #include "fisherkit/fisher/fisher_operator.hpp"
 #include "fisherkit/fisher/mlp.hpp"
@@ -88,6 +90,9 @@ struct FisherLogWriterOptions {
   /// Close and reopen the file after this many snapshots, so HDF5's metadata cache (kept from
   /// writing between flushes) does not grow without bound.
   int reopen_every = 256;
+  /// Snapshots whose links /snapshots' header holds from the start. Adding a snapshot rewrites
+  /// that header (about 21 bytes a link); past this many, HDF5 chains further header blocks.
+  int reserved_snapshots = 1024;
   /// Called inside append with the snapshot's index once its data is written and before the
   /// flush that commits it; empty by default. For fault-injection tests (the SIGKILL test stops
   /// a writer here) and progress reporting.
