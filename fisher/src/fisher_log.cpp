@@ -119,8 +119,10 @@ FisherLogWriter::FisherLogWriter(const std::string& path, const FisherLogHeader&
                                 std::to_string(kFisherLogFormatVersion));
   if (options.reopen_every < 1)
     throw std::invalid_argument("FisherLogWriter: reopen_every must be at least 1");
-  if (options.reserved_snapshots < 1 || options.reserved_snapshots > 65535)
-    throw std::invalid_argument("FisherLogWriter: reserved_snapshots must be in [1, 65535]");
+  if (options.reserved_snapshots < 1 ||
+      static_cast<unsigned>(options.reserved_snapshots) > kMaxCompactLinks)
+    throw std::invalid_argument("FisherLogWriter: reserved_snapshots must be in [1, " +
+                                std::to_string(kMaxCompactLinks) + "]");
   detail::silence_hdf5();
   const Context c{path, ""};
   impl_ = std::make_unique<Impl>();

@@ -1,6 +1,7 @@
 // bench_inversion end to end on a short run (10 episodes, every 5th update, fixed seed): the files
 // of the analysis contract, what the study must show, the replay of its own log, bad options.
 #include <fisherkit/fisher/fisher_log.hpp>
+#include <fisherkit/test_support/readme.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
 
 #include <gtest/gtest.h>
@@ -38,18 +39,6 @@ using fisherkit::test_support::write_file;
 
 ToolRun run(const std::string& args) {
   return fisherkit::test_support::run_tool("bench_inversion", fisherkit::test_support::words(args));
-}
-
-// The python block of the README section headed `heading`, or "" if there is none.
-std::string readme_python_block(const std::string& heading) {
-  std::ifstream in(std::string(FISHERKIT_SOURCE_DIR) + "/README.md");
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
-  const auto section = text.find(heading);
-  const std::string fence = "```python\n";
-  const auto start = section == std::string::npos ? section : text.find(fence, section);
-  const auto end = start == std::string::npos ? start : text.find("\n```", start + fence.size());
-  if (end == std::string::npos) return "";
-  return text.substr(start + fence.size(), end - start - fence.size() + 1);
 }
 
 struct Csv {
@@ -244,7 +233,8 @@ TEST_F(BenchInversion, ReplayOfItsOwnLogReproducesEveryMetricButTime) {
 // runs/qlp-1 from a short `ngdqn train`.
 TEST_F(BenchInversion, TheReadmePythonBlockOpensTheOutputs) {
   ASSERT_EQ(live_status, 0);
-  const std::string code = readme_python_block("### Opening the outputs in Python");
+  const std::string code =
+      fisherkit::test_support::readme_code_block("### Opening the outputs in Python", "python");
   ASSERT_FALSE(code.empty()) << "README.md has no python block under 'Opening the outputs'";
   const ScratchFolder dir("bench");
   write_file(dir / "open_outputs.py", code);

@@ -4,6 +4,7 @@
 
 #include "fisherkit/fisher/fisher_log.hpp"
 
+#include "fisherkit/test_support/readme.hpp"
 #include "fisherkit/test_support/scratch_folder.hpp"
 #include "log_fixtures.hpp"
 
@@ -12,27 +13,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 
 namespace fisherkit::fisher {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string readme_python_block() {
-  std::ifstream in(std::string(FISHERKIT_SOURCE_DIR) + "/README.md");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  const auto section = text.find("## Reading the Fisher log from Python");
-  if (section == std::string::npos) return "";
-  const std::string fence = "```python\n";
-  const auto start = text.find(fence, section);
-  if (start == std::string::npos) return "";
-  const auto end = text.find("\n```", start + fence.size());
-  if (end == std::string::npos) return "";
-  return text.substr(start + fence.size(), end - start - fence.size() + 1);
-}
 
 struct PythonCase {
   MlpSpec spec;
@@ -45,7 +30,8 @@ class ReadmePythonSnippet : public ::testing::TestWithParam<PythonCase> {
 };
 
 TEST_P(ReadmePythonSnippet, RecomputesTheFisherVectorProduct) {
-  const std::string code = readme_python_block();
+  const std::string code =
+      fisherkit::test_support::readme_code_block("## Reading the Fisher log from Python", "python");
   ASSERT_FALSE(code.empty()) << "README.md has no python block in the Fisher log section";
   const fs::path script = dir_ / "fisher_vector_product.py";
   std::ofstream(script) << code;

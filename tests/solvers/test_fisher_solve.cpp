@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -21,6 +20,7 @@ using ::testing::HasSubstr;
 
 namespace {
 
+using fisherkit::test_support::read_file;
 using fisherkit::test_support::ToolRun;
 
 class FisherSolve : public ::testing::Test {
@@ -33,13 +33,6 @@ class FisherSolve : public ::testing::Test {
   static ToolRun run(const std::string& arguments) {
     return fisherkit::test_support::run_tool("fisher_solve",
                                              fisherkit::test_support::words(arguments));
-  }
-
-  std::string read(const std::string& file) const {
-    std::ifstream in(file);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
   }
 
   fisherkit::test_support::ScratchFolder dir_{"fisher_solve"};
@@ -57,7 +50,7 @@ TEST_F(FisherSolve, SolvesAGoldenSystemWithEverySolverAndWritesARoundTrippingX) 
     EXPECT_THAT(r.err, HasSubstr("solved_rtol"));
     const Vector x = read_matrix_market_vector(path("x.mtx"));
     EXPECT_LE(relative_error(x, xstar), 1e-9);
-    const std::string summary = read(path("s.json"));
+    const std::string summary = read_file(path("s.json"));
     for (const char* key :
          {"\"solver\"", "\"status\"", "\"iterations\"", "\"operator_applications\"",
           "\"residual_norm\"", "\"seconds\"", "\"message\""}) {
@@ -76,7 +69,7 @@ TEST_F(FisherSolve, WritesTheSolutionWithRoundTripPrecision) {
   const Vector x = read_matrix_market_vector(path("x.mtx"));
   write_matrix_market_vector(path("y.mtx"), x);
   EXPECT_EQ(read_matrix_market_vector(path("y.mtx")), x);
-  EXPECT_THAT(read(path("x.mtx")), HasSubstr("%%MatrixMarket matrix array real general"));
+  EXPECT_THAT(read_file(path("x.mtx")), HasSubstr("%%MatrixMarket matrix array real general"));
 }
 
 TEST_F(FisherSolve, WoodburyFromTheFactorWithDamping) {
@@ -88,7 +81,7 @@ TEST_F(FisherSolve, WoodburyFromTheFactorWithDamping) {
   EXPECT_LE(relative_error(read_matrix_market_vector(path("x.mtx")),
                            read_matrix_market_vector(golden(c, "x.mtx"))),
             1e-8);
-  EXPECT_THAT(read(path("s.json")), HasSubstr("\"status\": \"solved_rtol\""));
+  EXPECT_THAT(read_file(path("s.json")), HasSubstr("\"status\": \"solved_rtol\""));
 }
 
 TEST_F(FisherSolve, ASingularMatrixGivesExitOneAndNoX) {
@@ -101,7 +94,7 @@ TEST_F(FisherSolve, ASingularMatrixGivesExitOneAndNoX) {
     EXPECT_EQ(r.exit_code, 1) << r.err;
     EXPECT_THAT(r.err, HasSubstr("no solution"));
     EXPECT_FALSE(fs::exists(path("x.mtx")));
-    EXPECT_THAT(read(path("s.json")), HasSubstr("\"found_solution\": false"));
+    EXPECT_THAT(read_file(path("s.json")), HasSubstr("\"found_solution\": false"));
   }
 }
 
@@ -129,7 +122,7 @@ TEST_F(FisherSolve, AWarmStartWithTheExactSolutionNeedsNoIterations) {
                      " --solver minres-qlp --rtol 1e-8 --x0 " + golden(c, "x.mtx") + " --out " +
                      path("x.mtx") + " --summary " + path("s.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(read(path("s.json")), HasSubstr("\"iterations\": 0"));
+  EXPECT_THAT(read_file(path("s.json")), HasSubstr("\"iterations\": 0"));
 }
 
 TEST_F(FisherSolve, NanInTheMatrixIsBadInputWithExitTwo) {
