@@ -1,5 +1,6 @@
 # fisherkit::analysis — summaries and gnuplot figures from the files runs wrote (CSV, JSON).
-# Deliberately independent of every other fisherkit library: it reads outputs, never internals.
+# It reads outputs, never internals; of the other libraries it uses only the solvers' method
+# registry (the names and order of the methods it tabulates).
 find_package(nlohmann_json 3.11 REQUIRED)
 file(GLOB FISHERKIT_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(fisherkit_analysis STATIC ${FISHERKIT_ANALYSIS_SOURCES})
@@ -8,6 +9,6 @@ set_target_properties(fisherkit_analysis PROPERTIES EXPORT_NAME analysis POSITIO
 target_include_directories(fisherkit_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(fisherkit_analysis PUBLIC cxx_std_20)
-target_link_libraries(fisherkit_analysis PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(fisherkit_analysis PUBLIC nlohmann_json::nlohmann_json PRIVATE fisherkit::solvers)
 
 add_subdirectory(tools)

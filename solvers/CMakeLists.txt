@@ -1,6 +1,7 @@
 # fisherkit::solvers — header-first Krylov, dense, CHOLMOD and low-rank solvers.
 # Only Eigen (and SuiteSparse CHOLMOD) below this line.
-file(GLOB FISHERKIT_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB FISHERKIT_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/methods/*.cpp)
 add_library(fisherkit_solvers STATIC ${FISHERKIT_SOLVERS_SOURCES})
 add_library(fisherkit::solvers ALIAS fisherkit_solvers)
 set_target_properties(fisherkit_solvers PROPERTIES EXPORT_NAME solvers POSITION_INDEPENDENT_CODE ON)

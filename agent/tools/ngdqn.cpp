@@ -16,6 +16,7 @@
 #include "fisherkit/agent/progress.hpp"
 #include "fisherkit/agent/run_summary.hpp"
 #include "fisherkit/agent/trainer.hpp"
+#include "fisherkit/solvers/field_table_json.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -44,21 +45,37 @@ struct RunOptions {
   std::int64_t log_every = 1;
   std::int64_t log_episodes = -1;
   std::int64_t checkpoint_every = 0;
+
+  static constexpr auto fields() {
+    using solvers::at_least, solvers::field;
+    return std::tuple{
+        field("log_fisher", &RunOptions::log_fisher, "HDF5 file of Fisher snapshots (\"\": none)"),
+        field("log_every", &RunOptions::log_every, at_least(1), "log every K-th update"),
+        field("log_episodes", &RunOptions::log_episodes, at_least(-1),
+              "log only the first E episodes (-1: all)"),
+        field("checkpoint_every", &RunOptions::checkpoint_every, at_least(0),
+              "save checkpoint.bin every N episodes (0: never)")};
+  }
 };
 
 nlohmann::json to_json(const RunOptions& r) {
-  return {{"log_fisher", r.log_fisher},
-          {"log_every", r.log_every},
-          {"log_episodes", r.log_episodes},
-          {"checkpoint_every", r.checkpoint_every}};
+  nlohmann::json j = nlohmann::json::object();
+  solvers::fields_to_json(r, j);
+  return j;
 }
 
 RunOptions run_options_from(const nlohmann::json& j) {
+  if (!j.is_object()) throw BadInput("run.json must hold a JSON object");
+  for (const auto& [key, value] : j.items())
+    if (!solvers::has_field<RunOptions>(key)) throw BadInput("run.json: unknown key '" + key + "'");
   RunOptions r;
-  r.log_fisher = j.at("log_fisher").get<std::string>();
-  r.log_every = j.at("log_every").get<std::int64_t>();
-  r.log_episodes = j.at("log_episodes").get<std::int64_t>();
-  r.checkpoint_every = j.at("checkpoint_every").get<std::int64_t>();
+  try {
+    solvers::fields_from_json(j, r);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(std::string("run.json: ") + e.what());
+  }
+  const auto errors = solvers::range_errors(r);
+  if (!errors.empty()) throw BadInput("run.json: " + errors.front());
   return r;
 }
 
@@ -229,11 +246,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> show_overrides;
   std::int64_t show_episodes_value = 0;
   std::uint64_t show_seed_value = 0;
-  show->add_option("--preset", show_preset)->required();
-  show->add_option("--env", show_env)->required();
+  show->add_option("--preset", show_preset);
+  show->add_option("--env", show_env);
   auto* show_episodes_opt = show->add_option("--episodes", show_episodes_value);
   auto* show_seed_opt = show->add_option("--seed", show_seed_value);
   show->add_option("--set", show_overrides);
+  bool show_fields = false;
+  show->add_flag("--fields", show_fields,
+                 "list every field with its default, range and meaning instead");
 
   auto* timer = app.add_subcommand("time-updates",
                                    "time NG (MINRES-QLP, CG) and Adam updates in one process");
@@ -268,6 +288,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (show->parsed()) {
+      if (show_fields) {
+        std::cout << describe_config_fields();
+        return 0;
+      }
+      if (show_preset.empty() || show_env.empty())
+        throw BadInput("config needs --preset and --env (or --fields)");
       std::cout << to_json(resolve(show_preset, show_env, show_episodes, show_seed, show_overrides))
                        .dump(2)
                 << '\n';

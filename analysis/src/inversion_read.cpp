@@ -7,7 +7,13 @@
 #include "fisherkit/analysis/errors.hpp"
 #include "fisherkit/analysis/inversion.hpp"
 
+#include <fisherkit/solvers/method_registry.hpp>
+
 namespace fisherkit::analysis {
+
+std::vector<std::string> inversion_method_order() {
+  return solvers::method_names();
+}
 
 std::vector<std::string> InversionData::methods() const {
   std::vector<std::string> present;
@@ -17,7 +23,7 @@ std::vector<std::string> InversionData::methods() const {
     }
   }
   std::vector<std::string> ordered;
-  for (const auto& m : kInversionMethodOrder) {
+  for (const auto& m : inversion_method_order()) {
     if (std::find(present.begin(), present.end(), m) != present.end()) ordered.push_back(m);
   }
   for (const auto& m : present) {

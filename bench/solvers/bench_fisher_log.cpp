@@ -160,7 +160,7 @@ bool register_fisher_log_benchmarks(int* argc, char** argv) {
     ls->snapshot = log->read(i);
     ls->index = i;
     ls->reference = reference_step(ls->system());
-    for (Method m : all_methods) {
+    for (Method m : study_methods()) {
       const std::string name =
           "fisher_log/" + std::string(to_string(m)) + "/snapshot:" + std::to_string(i);
       benchmark::RegisterBenchmark(name.c_str(), run_logged, m,

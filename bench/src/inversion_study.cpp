@@ -41,9 +41,11 @@ MethodMetrics measure(Method method, const MethodRun& run, const ReferenceStep& 
 }  // namespace
 
 void validate(const StudyOptions& o) {
-  require(std::isfinite(o.solver_rtol) && o.solver_rtol > 0 && o.solver_rtol < 1,
-          "solver_rtol must lie in (0, 1), got " + std::to_string(o.solver_rtol));
-  require(o.maxit >= 1, "maxit must be >= 1, got " + std::to_string(o.maxit));
+  try {
+    solvers::validate(o.krylov);
+  } catch (const std::invalid_argument& e) {
+    require(false, e.what());
+  }
   require(std::isfinite(o.power_tolerance) && o.power_tolerance > 0, "power_tolerance must be > 0");
   require(o.power_maxit >= 1, "power_maxit must be >= 1");
   require(std::isfinite(o.lanczos_tolerance) && o.lanczos_tolerance > 0,
@@ -54,6 +56,7 @@ void validate(const StudyOptions& o) {
   require(o.paper_max_steps >= 1, "paper_max_steps must be >= 1");
   require(std::isfinite(o.paper_stop) && o.paper_stop > 0, "paper_stop must be > 0");
   require(!o.methods.empty(), "no methods to compare");
+  for (Method m : o.methods) require(m != nullptr, "a method is not set");
 }
 
 struct InversionStudy::State {
@@ -62,8 +65,7 @@ struct InversionStudy::State {
 
 InversionStudy::InversionStudy(StudyOptions options) : options_(std::move(options)) {
   validate(options_);
-  state_ = std::make_unique<State>(
-      State{MethodRunner(KrylovSettings{options_.solver_rtol, options_.maxit})});
+  state_ = std::make_unique<State>(State{MethodRunner(options_.krylov)});
 }
 InversionStudy::~InversionStudy() = default;
 InversionStudy::InversionStudy(InversionStudy&&) noexcept = default;

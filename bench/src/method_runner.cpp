@@ -1,31 +1,36 @@
 #include "fisherkit/bench/method_runner.hpp"
 
-#include "cholmod_run.hpp"
-
-#include <stdexcept>
+#include <fisherkit/fisher/fisher_operator.hpp>
+#include <fisherkit/fisher/fisher_source.hpp>
 
 namespace fisherkit::bench {
 
-struct MethodRunner::Cholmod {
-  detail::CholmodRun run;
-};
+std::vector<Method> study_methods() {
+  std::vector<Method> m;
+  for (Method info : solvers::methods())
+    if (info->name != reference_method) m.push_back(info);
+  return m;
+}
 
-MethodRunner::MethodRunner(KrylovSettings krylov)
-    : krylov_(krylov), cholmod_(std::make_unique<Cholmod>()) {}
+MethodRunner::MethodRunner(solvers::KrylovSettings krylov) : krylov_(krylov) {
+  solvers::validate(krylov_);
+}
 MethodRunner::~MethodRunner() = default;
 MethodRunner::MethodRunner(MethodRunner&&) noexcept = default;
 MethodRunner& MethodRunner::operator=(MethodRunner&&) noexcept = default;
 
 MethodRun MethodRunner::run(Method method, const FisherSystem& s) {
-  switch (method) {
-    case Method::minres_qlp: return detail::run_minres_qlp(s, krylov_);
-    case Method::cg: return detail::run_cg(s, krylov_);
-    case Method::gauss_jordan: return detail::run_gauss_jordan(s);
-    case Method::cholesky: return detail::run_cholesky(s);
-    case Method::cholmod: return cholmod_->run.run(s);
-    case Method::woodbury: return detail::run_woodbury(s);
-  }
-  throw std::invalid_argument("MethodRunner: unknown method");
+  auto& built = built_[method->name];
+  // The study measures the residual itself with the explicit F, so the Krylov methods skip their
+  // exit check, as the agent's stepper does.
+  if (!built) built = method->make(solvers::MethodSettings::from(krylov_));
+  detail::Stopwatch clock;
+  const fisher::FisherOperator op(s.net, s.theta, s.states, s.beta);
+  fisher::FisherSource source(op);
+  MethodRun run;
+  built->solve(source, s.grad, s.damping, run.result);
+  run.seconds = clock.seconds();
+  return run;
 }
 
 }  // namespace fisherkit::bench

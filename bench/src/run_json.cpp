@@ -2,6 +2,8 @@
 
 #include "fisherkit/bench/run_info.hpp"
 
+#include <fisherkit/solvers/field_table_json.hpp>
+
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -9,26 +11,19 @@
 
 namespace fisherkit::bench {
 
+namespace {
+// What run_json writes besides the settings.
+constexpr std::string_view kInfoKeys[] = {"tool",         "reference_step",  "timing",
+                                          "updates",      "wall_seconds",    "cpu_model",
+                                          "git_revision", "library_versions"};
+}  // namespace
+
 nlohmann::ordered_json run_json(const RunSettings& s, std::optional<std::int64_t> updates,
                                 std::optional<double> wall_seconds) {
   nlohmann::ordered_json j;
   j["tool"] = "bench_inversion";
-  j["mode"] = s.mode;
-  j["preset"] = s.preset;
-  j["env"] = s.env;
-  j["episodes"] = s.episodes;
-  j["stepper"] = s.stepper;
-  j["damping"] = s.damping;
-  j["solver_rtol"] = s.solver_rtol;
-  j["maxit"] = s.maxit;
-  j["seed"] = s.seed;
-  j["every"] = s.every;
-  if (s.mode == "replay") j["replay"] = s.replay;
-  j["layers"] = s.layers;
-  j["activation"] = s.activation;
-  j["batch_size"] = s.batch_size;
-  j["memory_size"] = s.memory_size;
-  j["learning_rate"] = s.learning_rate;
+  solvers::fields_to_json(s, j);
+  if (s.mode != "replay") j.erase("replay");
   j["reference_step"] = "symmetric eigendecomposition of the explicit F";
   j["timing"] =
       "seconds per solve from (net, theta, states, g, d) to x, including what each method builds "
@@ -40,6 +35,29 @@ nlohmann::ordered_json run_json(const RunSettings& s, std::optional<std::int64_t
   j["git_revision"] = build_git_revision();
   j["library_versions"] = library_versions();
   return j;
+}
+
+RunSettings run_settings_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw std::invalid_argument("run.json must hold a JSON object");
+  for (const auto& [key, value] : j.items()) {
+    bool known = solvers::has_field<RunSettings>(key);
+    for (std::string_view info : kInfoKeys) known = known || key == info;
+    if (!known) throw std::invalid_argument("run.json: unknown key '" + key + "'");
+  }
+  nlohmann::json settings = j;
+  const bool replay = j.contains("mode") && j["mode"] == "replay";
+  if (!replay && !settings.contains("replay")) settings["replay"] = "";
+  RunSettings s;
+  try {
+    solvers::fields_from_json(settings, s);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("run.json: ") + e.what());
+  }
+  const auto errors = solvers::range_errors(s);
+  if (!errors.empty()) throw std::invalid_argument("run.json: " + errors.front());
+  if (s.mode != "train" && s.mode != "replay")
+    throw std::invalid_argument("run.json: mode must be train or replay, not '" + s.mode + "'");
+  return s;
 }
 
 void write_json_atomically(const std::filesystem::path& path, const nlohmann::ordered_json& value) {

@@ -18,6 +18,7 @@
 #include <fisherkit/bench/run_json.hpp>
 #include <fisherkit/bench/study_files.hpp>
 #include <fisherkit/fisher/fisher_log.hpp>
+#include <fisherkit/solvers/method_registry.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -50,6 +51,21 @@ struct Cli {
   bool figures = true;
 };
 
+/// A CLI11 check from a settings table's range, so the option and the setting agree.
+CLI::Validator in_range(const solvers::Interval& range) {
+  return CLI::Validator(
+      [range](std::string& text) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used == text.size() && range.contains(v)) return "";
+        } catch (const std::exception&) {
+        }
+        return "must be a number " + range.describe() + ", not '" + text + "'";
+      },
+      range.describe());
+}
+
 /// Bad options or input: reported with exit status 2 before anything is written.
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -59,8 +75,8 @@ std::string status_line(const bench::UpdateReport& r) {
   char text[160];
   double cg_angle = std::nan(""), qlp_angle = std::nan("");
   for (const auto& m : r.methods) {
-    if (m.method == bench::Method::cg) cg_angle = m.angle_to_exact;
-    if (m.method == bench::Method::minres_qlp) qlp_angle = m.angle_to_exact;
+    if (m.method->name == "cg") cg_angle = m.angle_to_exact;
+    if (m.method->name == "minres-qlp") qlp_angle = m.angle_to_exact;
   }
   std::snprintf(text, sizeof text, "update %lld  angle cg %.2e qlp %.2e  lmax %.1f",
                 static_cast<long long>(r.update), cg_angle, qlp_angle, r.eigen.lambda_max_exact);
@@ -69,8 +85,7 @@ std::string status_line(const bench::UpdateReport& r) {
 
 bench::StudyOptions study_options(double rtol, int maxit, std::uint64_t seed) {
   bench::StudyOptions o;
-  o.solver_rtol = rtol;
-  o.maxit = maxit;
+  o.krylov = {rtol, maxit};
   o.seed = seed;
   bench::validate(o);
   return o;
@@ -156,15 +171,20 @@ std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::pat
 // --- replay --------------------------------------------------------------------------------
 
 // A run.json beside the log (written by the bench_inversion that recorded it) supplies the
-// study's settings, so a plain --replay reproduces that run's comparison.
-nlohmann::json sibling_run_json(const fs::path& log) {
+// study's settings, so a plain --replay reproduces that run's comparison. A log without one (from
+// `ngdqn train --log-fisher`) takes the preset's; a run.json that cannot be read is refused.
+std::optional<bench::RunSettings> sibling_run_settings(const fs::path& log) {
   const fs::path p = log.parent_path() / "run.json";
+  std::error_code ec;
+  if (!fs::exists(p, ec)) return std::nullopt;
   std::ifstream in(p);
-  if (!in) return nullptr;
+  if (!in) throw UsageError(p.string() + ": cannot be opened for reading");
   try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    return nullptr;
+    return bench::run_settings_from_json(nlohmann::json::parse(in));
+  } catch (const nlohmann::json::exception& e) {
+    throw UsageError(p.string() + ": not valid JSON: " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(p.string() + ": " + e.what() + " (the settings of the logged run)");
   }
 }
 
@@ -175,17 +195,7 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   } catch (const std::exception& e) {
     throw UsageError(std::string("--replay: ") + e.what());
   }
-  const nlohmann::json recorded = sibling_run_json(cli.replay);
-  auto recorded_or = [&](const char* key, auto fallback) {
-    using T = decltype(fallback);
-    if (recorded.is_object() && recorded.contains(key) && !recorded[key].is_null()) {
-      try {
-        return recorded[key].get<T>();
-      } catch (const nlohmann::json::exception&) {
-      }
-    }
-    return fallback;
-  };
+  const std::optional<bench::RunSettings> recorded = sibling_run_settings(cli.replay);
   const fisher::FisherLogHeader& h = reader->header();
   agent::Config preset = agent::make_preset("ngdqn-cg", "CartPole-v0");
   try {
@@ -198,14 +208,15 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   settings.env = h.env;
   settings.layers = h.spec.layers;
   settings.activation = std::string(fisher::to_string(h.spec.activation));
-  settings.solver_rtol = cli.solver_rtol.value_or(recorded_or("solver_rtol", preset.solver_rtol));
-  settings.maxit = cli.maxit.value_or(recorded_or("maxit", preset.solver_maxit));
-  settings.seed = cli.seed.value_or(recorded_or("seed", h.seed));
+  settings.solver_rtol =
+      cli.solver_rtol.value_or(recorded ? recorded->solver_rtol : preset.solver_rtol);
+  settings.maxit = cli.maxit.value_or(recorded ? recorded->maxit : preset.solver_maxit);
+  settings.seed = cli.seed.value_or(recorded ? recorded->seed : h.seed);
   settings.every = cli.every;
-  settings.preset = recorded_or("preset", std::string("ngdqn-cg"));
-  settings.batch_size = recorded_or("batch_size", 0);
-  settings.memory_size = recorded_or("memory_size", 0);
-  settings.learning_rate = recorded_or("learning_rate", 0.0);
+  settings.preset = recorded ? recorded->preset : std::string("ngdqn-cg");
+  settings.batch_size = recorded ? recorded->batch_size : 0;
+  settings.memory_size = recorded ? recorded->memory_size : 0;
+  settings.learning_rate = recorded ? recorded->learning_rate : 0.0;
   if (reader->count() > 0) {
     const fisher::Snapshot first = reader->read(0);
     const fisher::Snapshot last = reader->read(reader->count() - 1);
@@ -243,22 +254,22 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
 int main(int argc, char** argv) {
   CLI::App app{
       "The paper's inversion study: NGDQN on CartPole-v0 (100 episodes, stepping with CG), and at "
-      "every update (F + d I) x = g solved by minres-qlp, cg, gauss-jordan, cholesky, cholmod and "
-      "woodbury against the exact step (eigendecomposition of F), with the largest eigenvalue of F "
-      "by power iteration, Lanczos and the paper's Appendix C method.",
+      "every update (F + d I) x = g solved by every registered method against the exact step "
+      "(eigendecomposition of F), with the largest eigenvalue of F by power iteration, Lanczos and "
+      "the paper's Appendix C method.",
       "bench_inversion"};
   Cli cli;
   auto* episodes = app.add_option("--episodes", cli.episodes, "Training episodes (default 100)")
                        ->check(CLI::PositiveNumber);
   auto* env = app.add_option("--env", cli.env, "Environment (default CartPole-v0)");
-  auto* stepper = app.add_option("--stepper", cli.stepper,
-                                 "Solver that steps the agent (default cg): minres-qlp, cg, "
-                                 "cholesky, gauss-jordan, cholmod, woodbury");
+  auto* stepper =
+      app.add_option("--stepper", cli.stepper,
+                     "Solver that steps the agent (default cg): " + solvers::method_list());
   auto* damping = app.add_option("--damping", cli.damping, "Fixed damping d (default: preset's, 6)")
                       ->check(CLI::PositiveNumber);
   app.add_option("--solver-rtol", cli.solver_rtol,
                  "Relative tolerance of the Krylov solvers, live and compared (default 1e-4)")
-      ->check(CLI::Range(0.0, 1.0).description("in (0, 1)"));
+      ->check(in_range(solvers::KrylovSettings::rtol_range));
   app.add_option("--maxit", cli.maxit, "Iteration cap of the Krylov solvers (default 50)")
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", cli.seed,
@@ -277,10 +288,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::fprintf(stderr, "bench_inversion: %s\n%s", e.what(), "Run with --help for the options.\n");
-    return 2;
-  }
-  if (cli.solver_rtol && !(*cli.solver_rtol > 0 && *cli.solver_rtol < 1)) {
-    std::fprintf(stderr, "bench_inversion: --solver-rtol must lie in (0, 1)\n");
     return 2;
   }
 
@@ -302,6 +309,7 @@ int main(int argc, char** argv) {
       } catch (const std::exception& e) {
         throw UsageError(std::string("--replay: ") + e.what());
       }
+      sibling_run_settings(cli.replay);  // so is a run.json beside it that cannot be read
     }
     std::error_code ec;
     fs::create_directories(out, ec);

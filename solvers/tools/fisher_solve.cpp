@@ -8,16 +8,9 @@
 // to stderr. x is written only when a solution was found; existing files are never truncated on
 // failure.
 
-#include "fisherkit/solvers/cg.hpp"
-#include "fisherkit/solvers/cholmod_cholesky.hpp"
-#include "fisherkit/solvers/dense_cholesky.hpp"
-#include "fisherkit/solvers/gauss_jordan.hpp"
-#include "fisherkit/solvers/low_rank_factor.hpp"
 #include "fisherkit/solvers/matrix_market.hpp"
-#include "fisherkit/solvers/minres_qlp.hpp"
-#include "fisherkit/solvers/symmetric_eigen.hpp"
+#include "fisherkit/solvers/method_registry.hpp"
 #include "fisherkit/solvers/versions.hpp"
-#include "fisherkit/solvers/woodbury.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -26,7 +19,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -42,82 +35,32 @@ struct Arguments {
   double damping = 0;
   double rtol = 1e-10;
   std::optional<int> maxit;
+  std::optional<double> maxxnorm, acondlim, trancond;
 };
 
-const std::map<std::string, std::string> kSolvers = {
-    {"minres-qlp", "MINRES-QLP (Choi, Paige & Saunders)"},
-    {"cg", "conjugate gradients"},
-    {"cholesky", "dense Cholesky (Eigen LLT)"},
-    {"gauss-jordan", "Gauss-Jordan inverse with partial pivoting"},
-    {"cholmod", "sparse Cholesky (SuiteSparse CHOLMOD)"},
-    {"eigen", "symmetric eigendecomposition (minimum-length solution)"},
-    {"woodbury", "exact low-rank solve of (1/m) J^T J + d I (needs --factor)"},
-};
-
-bool iterative(const std::string& solver) {
-  return solver == "minres-qlp" || solver == "cg";
+// What each input file gives a method, in the flag a user would add.
+std::string flag_for(fs::Input i) {
+  switch (i) {
+    case fs::Input::products:
+    case fs::Input::matrix: return "--matrix A.mtx (or --factor J.mtx)";
+    case fs::Input::factor:
+    case fs::Input::gram: return "--factor J.mtx (A = (1/m) J^T J)";
+  }
+  return "";
 }
 
-// The system's operator: an explicit symmetric A, or A = (1/m) JᵀJ kept as the factor.
-struct System {
-  Matrix a;  // empty when only the factor is kept
-  Matrix j;  // empty unless --factor
-  Eigen::Index size() const { return j.size() > 0 ? j.cols() : a.rows(); }
-  Vector apply(const Vector& x) const {
-    if (a.size() > 0 || j.size() == 0) return a * x;
-    return j.transpose() * (j * x) / static_cast<double>(j.rows());
-  }
-};
-
-fs::SolveResult run(const Arguments& args, const System& system, const Vector& b) {
-  const std::string& s = args.solver;
-  if (iterative(s)) {
-    const auto op = fs::make_operator(system.size(), [&](fs::ConstVectorRef x, fs::VectorRef y) {
-      if (system.a.size() > 0) {
-        y.noalias() = system.a * x;
-      } else {
-        const Vector u = system.j * x / static_cast<double>(system.j.rows());
-        y.noalias() = system.j.transpose() * u;
-      }
-    });
-    Vector x0;
-    if (!args.x0.empty()) {
-      x0 = fs::read_matrix_market_vector(args.x0);
-      if (x0.size() != b.size()) {
-        throw std::invalid_argument(args.x0 + ": x0 has size " + std::to_string(x0.size()) +
-                                    ", expected " + std::to_string(b.size()));
-      }
-    }
-    if (s == "minres-qlp") {
-      fs::MinresQlpOptions o;
-      o.damping = args.damping;
-      o.rtol = args.rtol;
-      o.maxit = args.maxit;
-      o.x0 = x0;
-      return fs::minres_qlp(op, b, o);
-    }
-    fs::CgOptions o;
-    o.damping = args.damping;
-    o.rtol = args.rtol;
-    o.maxit = args.maxit;
-    o.x0 = x0;
-    return fs::cg(op, b, o);
-  }
-  if (s == "woodbury") {
-    const fs::DenseFactor factor(system.j);
-    fs::WoodburyOptions o;
-    o.refinement_steps = 1;
-    return fs::woodbury_solve(factor, b, args.damping, o);
-  }
-  if (s == "cholmod") {
-    auto chol = system.j.size() > 0 ? fs::CholmodCholesky::from_factor(system.j)
-                                    : fs::CholmodCholesky::from_symmetric(system.a);
-    return chol.solve(b, args.damping);
-  }
-  const Matrix& a = system.a;
-  if (s == "cholesky") return fs::dense_cholesky(a, b, args.damping);
-  if (s == "gauss-jordan") return fs::gauss_jordan_solve(a, b, args.damping);
-  return fs::eigen_solve(a, b, args.damping);
+fs::MethodSettings settings_of(const Arguments& args, const Vector& x0) {
+  fs::MethodSettings s;
+  s.rtol = args.rtol;
+  s.maxit = args.maxit;
+  s.x0 = x0;
+  s.maxxnorm = args.maxxnorm;
+  s.acondlim = args.acondlim;
+  s.trancond = args.trancond;
+  // The plain Woodbury formula loses accuracy to cancellation when d is small against s‖G‖; one
+  // refinement step brings it to a dense Cholesky's level, which a one-off solve can afford.
+  s.refinement_steps = 1;
+  return s;
 }
 
 int exit_code(fs::Status status) {
@@ -132,12 +75,11 @@ int main(int argc, char** argv) {
   CLI::App app{"fisher_solve: solve (A + d I) x = b from Matrix Market files"};
   Arguments args;
   std::string solver_help = "the solver:";
-  for (const auto& [name, what] : kSolvers) solver_help += "\n  " + name + ": " + what;
-  app.add_option("--solver", args.solver, solver_help)->required()->check(CLI::IsMember([] {
-    std::vector<std::string> names;
-    for (const auto& [name, what] : kSolvers) names.push_back(name);
-    return names;
-  }()));
+  for (const fs::MethodInfo* m : fs::methods())
+    solver_help += "\n  " + std::string(m->name) + ": " + std::string(m->summary);
+  app.add_option("--solver", args.solver, solver_help)
+      ->required()
+      ->check(CLI::IsMember(fs::method_names()));
   app.add_option("--matrix", args.matrix,
                  "symmetric A (Matrix Market array or coordinate, lower triangle stored)");
   app.add_option("--factor", args.factor, "J (m x p, Matrix Market): A = (1/m) J^T J");
@@ -148,6 +90,16 @@ int main(int argc, char** argv) {
       ->default_val(1e-10)
       ->check(CLI::PositiveNumber);
   app.add_option("--maxit", args.maxit, "iteration cap of minres-qlp and cg (default 4n / 2n)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--maxxnorm", args.maxxnorm,
+                 "minres-qlp: stop when the estimate of ||x|| exceeds this (default: the solver's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option(
+         "--acondlim", args.acondlim,
+         "minres-qlp: stop when the condition estimate exceeds this (default: the solver's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--trancond", args.trancond,
+                 "minres-qlp: switch from MINRES to QLP steps past this condition estimate")
       ->check(CLI::PositiveNumber);
   app.add_option("--x0", args.x0, "warm start for minres-qlp and cg (Matrix Market n x 1)");
   app.add_option("--out", args.out, "where to write x (Matrix Market n x 1 array, %.17g)")
@@ -169,49 +121,64 @@ int main(int argc, char** argv) {
   if (args.matrix.empty() == args.factor.empty()) {
     return bad_input("give exactly one of --matrix A.mtx and --factor J.mtx");
   }
-  if (args.solver == "woodbury" && args.factor.empty()) {
-    return bad_input("--solver woodbury needs --factor J.mtx (A = (1/m) J^T J)");
+  const fs::MethodInfo& method = fs::method(args.solver);
+  // A matrix file gives products and A; a factor file gives all four inputs.
+  if (!args.matrix.empty() && !method.accepts(fs::Input::products) &&
+      !method.accepts(fs::Input::matrix)) {
+    return bad_input("--solver " + args.solver + " needs " + flag_for(method.inputs.front()));
   }
-  if (!iterative(args.solver) && !args.x0.empty()) {
-    return bad_input("--x0 applies to minres-qlp and cg only");
+  if (method.exact && !args.x0.empty()) {
+    return bad_input("--x0 applies to the iterative solvers only");
+  }
+  if (args.solver != "minres-qlp" && (args.maxxnorm || args.acondlim || args.trancond)) {
+    return bad_input("--maxxnorm, --acondlim and --trancond apply to minres-qlp only");
   }
   if (!std::isfinite(args.damping) || args.damping < 0) {
     return bad_input("--damping must be finite and >= 0");
   }
-  if (args.solver == "woodbury" && !(args.damping > 0)) {
-    return bad_input("--solver woodbury needs --damping > 0");
+  if (method.needs_positive_damping && !(args.damping > 0)) {
+    return bad_input("--solver " + args.solver + " needs --damping > 0");
   }
 
-  System system;
-  Vector b, x;
+  Matrix a, j;
+  std::unique_ptr<fs::SystemSource> system;
+  Vector b;
   fs::SolveResult result;
   double residual = NAN;
   try {
     if (!args.matrix.empty()) {
-      system.a = fs::read_matrix_market(args.matrix);
-      if (system.a.rows() != system.a.cols()) {
-        return bad_input(args.matrix + ": A is " + std::to_string(system.a.rows()) + " x " +
-                         std::to_string(system.a.cols()) + ", expected square");
+      a = fs::read_matrix_market(args.matrix);
+      if (a.rows() != a.cols()) {
+        return bad_input(args.matrix + ": A is " + std::to_string(a.rows()) + " x " +
+                         std::to_string(a.cols()) + ", expected square");
       }
-      if (system.a.allFinite() &&
-          (system.a - system.a.transpose()).norm() > 1e-12 * system.a.norm()) {
+      if (a.allFinite() && (a - a.transpose()).norm() > 1e-12 * a.norm()) {
         return bad_input(args.matrix + ": A is not symmetric");
       }
+      system = std::make_unique<fs::MatrixSystem>(a);
     } else {
-      system.j = fs::read_matrix_market(args.factor);
-      const bool dense_solver =
-          args.solver == "cholesky" || args.solver == "gauss-jordan" || args.solver == "eigen";
-      if (dense_solver) {
-        system.a = system.j.transpose() * system.j / static_cast<double>(system.j.rows());
-      }
+      j = fs::read_matrix_market(args.factor);
+      system = std::make_unique<fs::FactorSystem>(j);
     }
     b = fs::read_matrix_market_vector(args.rhs);
-    if (b.size() != system.size()) {
+    if (b.size() != system->size()) {
       return bad_input(args.rhs + ": b has size " + std::to_string(b.size()) + ", expected " +
-                       std::to_string(system.size()));
+                       std::to_string(system->size()));
     }
-    result = run(args, system, b);
-    if (result.ok()) residual = (b - system.apply(result.x) - args.damping * result.x).norm();
+    Vector x0;
+    if (!args.x0.empty()) {
+      x0 = fs::read_matrix_market_vector(args.x0);
+      if (x0.size() != b.size()) {
+        return bad_input(args.x0 + ": x0 has size " + std::to_string(x0.size()) + ", expected " +
+                         std::to_string(b.size()));
+      }
+    }
+    method.make(settings_of(args, x0))->solve(*system, b, args.damping, result);
+    if (result.ok()) {
+      Vector ax(b.size());
+      system->apply(result.x, ax);
+      residual = (b - ax - args.damping * result.x).norm();
+    }
   } catch (const std::invalid_argument& e) {
     return bad_input(e.what());
   } catch (const std::runtime_error& e) {
@@ -232,7 +199,7 @@ int main(int argc, char** argv) {
   if (!args.summary.empty()) {
     const double bnorm = b.norm();
     auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-    nlohmann::json j = {
+    nlohmann::json summary = {
         {"solver", args.solver},
         {"status", status},
         {"found_solution", code == 0},
@@ -254,12 +221,15 @@ int main(int argc, char** argv) {
          {{"matrix", args.matrix}, {"factor", args.factor}, {"rhs", args.rhs}, {"x0", args.x0}}},
         {"versions", {{"eigen", fs::eigen_version()}, {"suitesparse", fs::suitesparse_version()}}},
     };
-    if (iterative(args.solver)) {
-      j["rtol"] = args.rtol;
-      if (args.maxit) j["maxit"] = *args.maxit;
+    if (!method.exact) {
+      summary["rtol"] = args.rtol;
+      if (args.maxit) summary["maxit"] = *args.maxit;
+      if (args.maxxnorm) summary["maxxnorm"] = *args.maxxnorm;
+      if (args.acondlim) summary["acondlim"] = *args.acondlim;
+      if (args.trancond) summary["trancond"] = *args.trancond;
     }
     std::ofstream out(args.summary);
-    out << j.dump(2) << "\n";
+    out << summary.dump(2) << "\n";
     if (!out) {
       std::cerr << "fisher_solve: cannot write the summary " << args.summary << "\n";
       return 2;

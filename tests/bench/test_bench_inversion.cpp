@@ -252,6 +252,34 @@ TEST_F(BenchInversion, TheReadmePythonBlockOpensTheOutputs) {
   EXPECT_NE(py.out.find("CartPole-v0"), std::string::npos) << py.out;  // the log's attributes
 }
 
+TEST_F(BenchInversion, AReplayRefusesARunJsonWithAMissingOrUnknownSetting) {
+  ASSERT_EQ(live_status, 0);
+  std::ifstream in(live() / "run.json");
+  const nlohmann::json recorded = nlohmann::json::parse(in);
+  struct Case {
+    const char* name;
+    nlohmann::json run;
+    const char* message;
+  };
+  nlohmann::json missing = recorded, unknown = recorded, mistyped = recorded;
+  missing.erase("maxit");
+  unknown["solver_tolerance"] = 1e-4;
+  mistyped["seed"] = "three";
+  for (const Case& c : {Case{"missing", missing, "missing field 'maxit'"},
+                        Case{"unknown", unknown, "unknown key 'solver_tolerance'"},
+                        Case{"mistyped", mistyped, "field 'seed': wrong type"}}) {
+    SCOPED_TRACE(c.name);
+    const ScratchFolder dir("bench");
+    fs::copy_file(live() / "fisher.h5", dir / "fisher.h5");
+    write_file(dir / "run.json", c.run.dump(2));
+    const fs::path out = dir / "out";
+    const ToolRun r = run("--replay " + (dir / "fisher.h5").string() + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 class BadOptions : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadOptions, ExitWithStatusTwoAndWriteNothing) {

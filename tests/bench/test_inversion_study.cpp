@@ -50,6 +50,7 @@ TEST_P(InversionStudyAtDamping, ExactMethodsMatchTheReferenceAndKrylovMethodsMee
   const UpdateReport r = study.compare(s.system(GetParam()));
   EXPECT_EQ(r.update, 7);
   EXPECT_EQ(r.episode, 2);
+  const std::vector<Method> all_methods = study_methods();
   ASSERT_EQ(r.methods.size(), all_methods.size());
   for (std::size_t i = 0; i < all_methods.size(); ++i) {
     const MethodMetrics& m = r.methods[i];
@@ -58,10 +59,10 @@ TEST_P(InversionStudyAtDamping, ExactMethodsMatchTheReferenceAndKrylovMethodsMee
     EXPECT_TRUE(solvers::found_solution(m.status)) << solvers::to_string(m.status);
     EXPECT_GT(m.seconds, 0);
     EXPECT_GT(m.step_norm, 0);
-    if (is_iterative(m.method)) {
+    if (!m.method->exact) {
       EXPECT_GT(m.iterations, 0);
       EXPECT_GE(m.operator_applications, m.iterations);
-      EXPECT_LE(m.iterations, study.options().maxit);
+      EXPECT_LE(m.iterations, study.options().krylov.maxit);
       EXPECT_LT(m.relative_residual, 1e-2);
     } else {
       EXPECT_LT(m.angle_to_exact, 1e-6);
@@ -70,7 +71,7 @@ TEST_P(InversionStudyAtDamping, ExactMethodsMatchTheReferenceAndKrylovMethodsMee
     }
   }
   // CG's recurred residual test is ‖r‖ ≤ rtol ‖g‖: the true residual is at that level.
-  EXPECT_LT(row(r, Method::cg).relative_residual, 10 * study.options().solver_rtol);
+  EXPECT_LT(row(r, find("cg")).relative_residual, 10 * study.options().krylov.rtol);
 }
 
 TEST_P(InversionStudyAtDamping, EstimatorsOfLambdaMaxAgainstTheExactValue) {
@@ -138,10 +139,10 @@ TEST(InversionStudy, MisuseThrowsNamingTheProblem) {
   EXPECT_THROW(study.compare({s.net, s.theta, s.states, short_grad, 6, 1, 0, 0}),
                std::invalid_argument);
   StudyOptions bad;
-  bad.solver_rtol = 0;
+  bad.krylov.rtol = 0;
   EXPECT_THROW(InversionStudy{bad}, std::invalid_argument);
   bad = {};
-  bad.maxit = 0;
+  bad.krylov.maxit = 0;
   EXPECT_THROW(InversionStudy{bad}, std::invalid_argument);
   bad = {};
   bad.methods.clear();

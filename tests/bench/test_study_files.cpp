@@ -42,8 +42,8 @@ TEST(StudyFiles, RowsRoundTripAndAreFlushedAsWritten) {
   r.update = 41;
   r.episode = 3;
   r.methods.push_back(
-      {Method::cg, solvers::Status::solved_rtol, 0.1, 1.0 / 3.0, 2e-5, 7, 8, 1.25e-4});
-  r.methods.push_back({Method::woodbury, solvers::Status::solved_rtol, 0.2, 0, 1e-16, 1, 1, 3e-4});
+      {find("cg"), solvers::Status::solved_rtol, 0.1, 1.0 / 3.0, 2e-5, 7, 8, 1.25e-4});
+  r.methods.push_back({find("woodbury"), solvers::Status::solved_rtol, 0.2, 0, 1e-16, 1, 1, 3e-4});
   r.eigen = {6.0, 81.5, 81.49, 81.5, 80.0, 120, 40, 900, 0.175};
   files.write(r);
   EXPECT_EQ(files.rows_written(), 1);

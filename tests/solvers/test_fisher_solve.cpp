@@ -5,6 +5,8 @@
 #include "exact_problems.hpp"
 #include "fisherkit/test_support/run_tool.hpp"
 
+#include "fisherkit/solvers/method_registry.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -82,6 +84,33 @@ TEST_F(FisherSolve, WoodburyFromTheFactorWithDamping) {
                            read_matrix_market_vector(golden(c, "x.mtx"))),
             1e-8);
   EXPECT_THAT(read_file(path("s.json")), HasSubstr("\"status\": \"solved_rtol\""));
+}
+
+TEST_F(FisherSolve, EveryRegisteredMethodIsASolverChoice) {
+  // A method added to the registry is a --solver choice with no change to the tool.
+  const auto help = run("--help");
+  for (const std::string& name : method_names()) EXPECT_THAT(help.out, HasSubstr(name));
+}
+
+TEST_F(FisherSolve, MinresQlpLimitsAreOptionsRecordedInTheSummary) {
+  const std::string c = "c01_spd_well_n50";
+  const std::string args = "--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
+                           " --out " + path("x.mtx") + " --summary " + path("s.json");
+  const auto r = run(args + " --solver minres-qlp --maxxnorm 1e20 --acondlim 1e18 --trancond 1e6");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string summary = read_file(path("s.json"));
+  EXPECT_THAT(summary, HasSubstr("\"maxxnorm\": 1e+20"));
+  EXPECT_THAT(summary, HasSubstr("\"acondlim\": 1e+18"));
+  EXPECT_THAT(summary, HasSubstr("\"trancond\": 1000000.0"));
+  // A limit small enough to bind is honoured: ||x*|| of this system is far above 1e-3.
+  const auto limited = run(args + " --solver minres-qlp --maxxnorm 1e-3");
+  EXPECT_EQ(limited.exit_code, 1) << limited.err;
+  EXPECT_THAT(limited.err, HasSubstr("xnorm_limit"));
+  fs::remove(path("x.mtx"));
+  const auto cg = run(args + " --solver cg --maxxnorm 1e20");
+  EXPECT_EQ(cg.exit_code, 2) << cg.err;
+  EXPECT_THAT(cg.err, HasSubstr("minres-qlp only"));
+  EXPECT_FALSE(fs::exists(path("x.mtx")));
 }
 
 TEST_F(FisherSolve, ASingularMatrixGivesExitOneAndNoX) {

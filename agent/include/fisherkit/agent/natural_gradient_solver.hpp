@@ -1,8 +1,10 @@
 #pragma once
-// The inner solve of a natural-gradient update, (F + d I) x = g, by any of the study's methods,
-// keeping each method's workspace across updates so the training loop does not reallocate.
+// The inner solve of a natural-gradient update, (F + d I) x = g, by any registered method
+// (solvers/method_registry.hpp), keeping the method object — its workspaces and CHOLMOD's
+// symbolic analysis — across updates so the training loop does not reallocate.
 
 #include "fisherkit/fisher/fisher_operator.hpp"
+#include "fisherkit/solvers/solve_method.hpp"
 #include "fisherkit/solvers/solve_result.hpp"
 
 #include <functional>
@@ -13,14 +15,15 @@
 namespace fisherkit::agent {
 
 struct NaturalGradientSolverOptions {
-  std::string method = "minres-qlp";  ///< minres-qlp, cg, cholesky, gauss-jordan, cholmod, woodbury
-  double rtol = 1e-4;                 ///< Krylov methods' relative tolerance
-  int maxit = 30;                     ///< Krylov methods' iteration cap
+  std::string method = "minres-qlp";  ///< a registered method (solvers::method_names())
+  /// The Krylov methods' tolerance and cap. Pascanu's MinresQLP and Desjardins' LinCG both start
+  /// from x = 0 and skip the exit check: the step is used whatever the final status.
+  solvers::KrylovSettings krylov{1e-4, 30};
 };
 
 class NaturalGradientSolver {
  public:
-  /// Throws std::invalid_argument for an unknown method or out-of-range tolerance or cap.
+  /// Throws std::invalid_argument for an unknown method or out-of-range Krylov settings.
   explicit NaturalGradientSolver(NaturalGradientSolverOptions options);
   ~NaturalGradientSolver();
   NaturalGradientSolver(NaturalGradientSolver&&) noexcept;
@@ -34,10 +37,10 @@ class NaturalGradientSolver {
 
   /// A matrix-free product y = F v of size n (the Krylov methods need nothing else).
   using Product = std::function<void(solvers::ConstVectorRef v, solvers::VectorRef y)>;
-  /// True for minres-qlp and cg, which need only products.
+  /// True for the methods that need only products (minres-qlp, cg).
   bool matrix_free() const;
-  /// The Krylov methods on a product alone; std::logic_error for the exact methods.
-  /// solve(fisher, …) of a Krylov method is exactly this with fisher.apply.
+  /// The matrix-free methods on a product alone; std::invalid_argument for the others.
+  /// solve(fisher, …) of a matrix-free method is exactly this with fisher.apply.
   void solve(Eigen::Index n, const Product& product, const Eigen::VectorXd& g, double damping,
              solvers::SolveResult& result);
 
@@ -45,9 +48,8 @@ class NaturalGradientSolver {
   const NaturalGradientSolverOptions& options() const { return options_; }
 
  private:
-  struct Impl;
   NaturalGradientSolverOptions options_;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<solvers::SolveMethod> method_;
 };
 
 }  // namespace fisherkit::agent

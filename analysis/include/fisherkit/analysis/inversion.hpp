@@ -13,10 +13,10 @@
 
 namespace fisherkit::analysis {
 
-/// The methods in the order the tables and figures show them; methods not listed follow in the
-/// order of first appearance in per_update.csv.
-inline const std::vector<std::string> kInversionMethodOrder = {
-    "minres-qlp", "cg", "gauss-jordan", "cholesky", "cholmod", "woodbury"};
+/// The methods in the order the tables and figures show them: the solvers' registry order
+/// (solvers/method_registry.hpp); methods it does not know follow in the order of first
+/// appearance in per_update.csv.
+std::vector<std::string> inversion_method_order();
 
 /// One row of per_update.csv.
 struct UpdateRow {
@@ -50,7 +50,7 @@ struct InversionData {
   std::vector<UpdateRow> per_update;
   std::vector<EigenRow> eigen;
   nlohmann::ordered_json run;  ///< run.json as written, or null if the folder has none
-  /// Methods present, in kInversionMethodOrder first, then in order of appearance.
+  /// Methods present, in inversion_method_order() first, then in order of appearance.
   std::vector<std::string> methods() const;
 };
 

@@ -31,11 +31,9 @@
 namespace fisherkit::bench {
 
 struct StudyOptions {
-  /// Relative tolerance ‖r‖ ≤ rtol ‖g‖ of MINRES-QLP and CG in the comparison (the agent's
-  /// solver_rtol: with the same value the comparison's CG step is the step the agent took).
-  double solver_rtol = 1e-4;
-  /// Iteration cap of MINRES-QLP and CG (the agent's solver_maxit).
-  int maxit = 50;
+  /// Tolerance and cap of the Krylov methods in the comparison: the agent's solver_rtol and
+  /// solver_maxit, so that the comparison's step of the stepping method is the step the agent took.
+  solvers::KrylovSettings krylov;
   /// Power iteration stops when the eigen-residual ‖F v − θ v‖ ≤ power_tolerance · θ (the
   /// Rayleigh quotient θ is then far more accurate, ~ ‖r‖² / gap), or after power_maxit products.
   double power_tolerance = 1e-4;
@@ -53,7 +51,7 @@ struct StudyOptions {
   /// (seed, update), so a replay of the run's log reproduces every estimate.
   std::uint64_t seed = 0;
   /// The methods compared, in the order of per_update.csv.
-  std::vector<Method> methods{all_methods.begin(), all_methods.end()};
+  std::vector<Method> methods = study_methods();
 };
 
 /// Throws std::invalid_argument naming the first bad field.

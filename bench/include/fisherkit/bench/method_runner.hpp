@@ -6,10 +6,13 @@
 #include "fisherkit/bench/fisher_system.hpp"
 #include "fisherkit/bench/method.hpp"
 
+#include <fisherkit/solvers/solve_method.hpp>
 #include <fisherkit/solvers/solve_result.hpp>
 
 #include <chrono>
+#include <map>
 #include <memory>
+#include <string_view>
 
 namespace fisherkit::bench {
 
@@ -18,28 +21,21 @@ struct MethodRun {
   double seconds = 0;  ///< wall time including what the method builds
 };
 
-/// Krylov settings of the comparison (the agent's solver_rtol and solver_maxit).
-struct KrylovSettings {
-  double rtol = 1e-4;
-  int maxit = 50;
-};
-
-/// Keeps what a method may reuse across updates: CHOLMOD's symbolic analysis of J's pattern
-/// (dense but fixed for a network and batch size; redone if the shape changes).
+/// Keeps one object per method across updates (its workspaces and CHOLMOD's symbolic analysis
+/// of J's pattern, which is dense and fixed for a network and batch size).
 class MethodRunner {
  public:
-  explicit MethodRunner(KrylovSettings krylov = {});
+  explicit MethodRunner(solvers::KrylovSettings krylov = {});
   ~MethodRunner();
   MethodRunner(MethodRunner&&) noexcept;
   MethodRunner& operator=(MethodRunner&&) noexcept;
 
   MethodRun run(Method method, const FisherSystem& system);
-  const KrylovSettings& krylov() const { return krylov_; }
+  const solvers::KrylovSettings& krylov() const { return krylov_; }
 
  private:
-  struct Cholmod;
-  KrylovSettings krylov_;
-  std::unique_ptr<Cholmod> cholmod_;
+  solvers::KrylovSettings krylov_;
+  std::map<std::string_view, std::unique_ptr<solvers::SolveMethod>> built_;
 };
 
 namespace detail {
@@ -53,12 +49,6 @@ class Stopwatch {
  private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
-
-MethodRun run_minres_qlp(const FisherSystem& system, const KrylovSettings& krylov);
-MethodRun run_cg(const FisherSystem& system, const KrylovSettings& krylov);
-MethodRun run_gauss_jordan(const FisherSystem& system);
-MethodRun run_cholesky(const FisherSystem& system);
-MethodRun run_woodbury(const FisherSystem& system);
 
 }  // namespace detail
 }  // namespace fisherkit::bench

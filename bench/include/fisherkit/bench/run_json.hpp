@@ -1,5 +1,10 @@
 #pragma once
-// run.json: the settings of one inversion study and where it ran (read by the analysis library).
+// run.json: the settings of one inversion study and where it ran (read by the analysis library,
+// and by a replay of the run's log). The settings are one table (RunSettings::fields()) that
+// writing and reading share; the rest of the file describes the machine and the run's totals.
+
+#include <fisherkit/solvers/field_table.hpp>
+#include <fisherkit/solvers/solve_method.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -7,32 +12,63 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace fisherkit::bench {
 
 struct RunSettings {
-  std::string mode = "train";  ///< "train" (live NGDQN) or "replay" (a Fisher log)
+  std::string mode = "train";
   std::string preset = "ngdqn-cg";
   std::string env = "CartPole-v0";
   int episodes = 100;
-  std::string stepper = "cg";  ///< the solver that stepped the agent
+  std::string stepper = "cg";
   double damping = 6;
   double solver_rtol = 1e-4;
   int maxit = 50;
   std::uint64_t seed = 0;
-  int every = 1;            ///< the comparison ran at every `every`-th update
-  std::string replay;       ///< the log replayed (mode "replay")
-  std::vector<int> layers;  ///< the Q-network, e.g. {4, 64, 2}
+  int every = 1;
+  std::string replay;
+  std::vector<int> layers;
   std::string activation;
   int batch_size = 0;
   int memory_size = 0;
   double learning_rate = 0;
+
+  static constexpr auto fields() {
+    using solvers::at_least, solvers::field, solvers::greater_than;
+    using R = RunSettings;
+    using K = solvers::KrylovSettings;
+    return std::tuple{
+        field("mode", &R::mode, "train (live NGDQN) or replay (a Fisher log)"),
+        field("preset", &R::preset, "the agent preset the run trained with"),
+        field("env", &R::env, "environment id"),
+        field("episodes", &R::episodes, at_least(1), "training episodes (replay: of the log)"),
+        field("stepper", &R::stepper, "the solve method that stepped the agent"),
+        field("damping", &R::damping, greater_than(0), "damping d of the compared systems"),
+        field("solver_rtol", &R::solver_rtol, K::rtol_range, K::rtol_doc),
+        field("maxit", &R::maxit, K::maxit_range, K::maxit_doc),
+        field("seed", &R::seed, "run seed; also seeds the eigenvalue estimators' start vectors"),
+        field("every", &R::every, at_least(1), "the comparison ran at every every-th update"),
+        field("replay", &R::replay, "the log replayed (mode replay only)"),
+        field("layers", &R::layers, at_least(1), "the Q-network's layer sizes, e.g. [4, 64, 2]"),
+        field("activation", &R::activation, "hidden activation"),
+        field("batch_size", &R::batch_size, at_least(0), "minibatch size n"),
+        field("memory_size", &R::memory_size, at_least(0), "replay memory capacity"),
+        field("learning_rate", &R::learning_rate, at_least(0), "the agent's initial step size"),
+    };
+  }
 };
 
 /// The settings plus cpu_model, git_revision, library_versions, and the run's totals (updates
 /// compared, wall_seconds; null while the run is going).
 nlohmann::ordered_json run_json(const RunSettings& settings, std::optional<std::int64_t> updates,
                                 std::optional<double> wall_seconds);
+
+/// Reads the settings back from a run.json: every setting must be present with its type and in
+/// its range ("replay" only in replay mode), and every other key must be one run_json writes.
+/// Throws std::invalid_argument naming the key otherwise.
+RunSettings run_settings_from_json(const nlohmann::json& j);
 
 /// Writes `value` to path through a temporary file and a rename, so a reader never sees half a
 /// file. Throws std::runtime_error naming the path.

@@ -13,7 +13,7 @@ namespace fisherkit::bench {
 
 /// One method's step against the exact reference step (a row of per_update.csv).
 struct MethodMetrics {
-  Method method = Method::minres_qlp;
+  Method method = nullptr;
   solvers::Status status = solvers::Status::solved_rtol;
   double step_norm = 0;          ///< ‖x‖
   double angle_to_exact = 0;     ///< radians between x and the reference step

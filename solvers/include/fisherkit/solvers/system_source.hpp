@@ -1,0 +1,144 @@
+#pragma once
+// What a solve method may ask of the system (A + d I) x = b it is handed. Methods differ in what
+// they need — products A v (Krylov), the explicit A (dense), a factor J with A = s JᵀJ (CHOLMOD),
+// or J through products and its Gram matrix J Jᵀ (Woodbury) — and sources differ in what they can
+// give: a Matrix Market file holds A or J, a Fisher operator (fisher::FisherSystem) gives all four.
+// A source builds what it is asked for on request, so a method's cost includes what it builds.
+
+#include "fisherkit/solvers/linear_operator.hpp"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace fisherkit::solvers {
+
+enum class Input {
+  products,  ///< y = A x, matrix-free
+  matrix,    ///< the explicit symmetric A
+  factor,    ///< the explicit J of A = s JᵀJ
+  gram,      ///< J through J v, Jᵀ u and the Gram J Jᵀ (J never formed)
+};
+
+inline constexpr std::array<Input, 4> all_inputs = {Input::products, Input::matrix, Input::factor,
+                                                    Input::gram};
+
+constexpr std::string_view to_string(Input i) {
+  switch (i) {
+    case Input::products: return "products A v";
+    case Input::matrix: return "the explicit matrix A";
+    case Input::factor: return "the factor J of A = s JᵀJ";
+    case Input::gram: return "J through products and its Gram J Jᵀ";
+  }
+  return "unknown";
+}
+
+/// A system's matrix as a method may ask for it. Every source gives size() and the products; the
+/// others are given where provides() says so (otherwise they throw std::logic_error).
+class SystemSource {
+ public:
+  virtual ~SystemSource() = default;
+  virtual Eigen::Index size() const = 0;
+  virtual bool provides(Input input) const { return input == Input::products; }
+  /// y = A x.
+  virtual void apply(ConstVectorRef x, VectorRef y) = 0;
+  /// The explicit A (formed on the first request and kept).
+  virtual const Matrix& matrix() { throw missing(Input::matrix); }
+  /// The explicit J of A = factor_scale() JᵀJ (formed on the first request and kept).
+  virtual const Matrix& factor() { throw missing(Input::factor); }
+  /// s in A = s JᵀJ (Input::factor and Input::gram).
+  virtual double factor_scale() const { throw missing(Input::factor); }
+  /// Input::gram: J's row count, u = J v, v = Jᵀ u and G = J Jᵀ.
+  virtual Eigen::Index factor_rows() const { throw missing(Input::gram); }
+  virtual void factor_multiply(ConstVectorRef, VectorRef) { throw missing(Input::gram); }
+  virtual void factor_multiply_transpose(ConstVectorRef, VectorRef) { throw missing(Input::gram); }
+  virtual void gram(Matrix&) { throw missing(Input::gram); }
+
+ protected:
+  static std::logic_error missing(Input i) {
+    return std::logic_error("this system does not provide " + std::string(to_string(i)));
+  }
+};
+
+/// A system given by its explicit symmetric A (kept by reference).
+class MatrixSystem final : public SystemSource {
+ public:
+  explicit MatrixSystem(const Matrix& a) : a_(&a) {}
+  MatrixSystem(Matrix&&) = delete;  // the matrix must outlive the view
+  Eigen::Index size() const override { return a_->rows(); }
+  bool provides(Input i) const override { return i == Input::products || i == Input::matrix; }
+  void apply(ConstVectorRef x, VectorRef y) override { y.noalias() = (*a_) * x; }
+  const Matrix& matrix() override { return *a_; }
+
+ private:
+  const Matrix* a_;
+};
+
+/// A system A = s JᵀJ given by an explicit J (kept by reference); s = 1/m unless given.
+class FactorSystem final : public SystemSource {
+ public:
+  explicit FactorSystem(const Matrix& j, double scale = 0)
+      : j_(&j),
+        average_(!(scale > 0)),
+        scale_(average_ ? 1.0 / static_cast<double>(j.rows()) : scale) {}
+  FactorSystem(Matrix&&, double = 0) = delete;
+  Eigen::Index size() const override { return j_->cols(); }
+  bool provides(Input) const override { return true; }
+  void apply(ConstVectorRef x, VectorRef y) override {
+    // The average 1/m is applied as a division, the way (1/m) JᵀJ is usually written out.
+    if (average_) {
+      u_.noalias() = (*j_) * x / static_cast<double>(j_->rows());
+    } else {
+      u_.noalias() = (*j_) * x * scale_;
+    }
+    y.noalias() = j_->transpose() * u_;
+  }
+  const Matrix& matrix() override {
+    if (a_.size() == 0) {
+      if (average_) {
+        a_ = j_->transpose() * (*j_) / static_cast<double>(j_->rows());
+      } else {
+        a_ = j_->transpose() * (*j_) * scale_;
+      }
+    }
+    return a_;
+  }
+  const Matrix& factor() override { return *j_; }
+  double factor_scale() const override { return scale_; }
+  Eigen::Index factor_rows() const override { return j_->rows(); }
+  void factor_multiply(ConstVectorRef v, VectorRef u) override { u.noalias() = (*j_) * v; }
+  void factor_multiply_transpose(ConstVectorRef u, VectorRef v) override {
+    v.noalias() = j_->transpose() * u;
+  }
+  void gram(Matrix& g) override {
+    g.setZero(j_->rows(), j_->rows());
+    g.selfadjointView<Eigen::Lower>().rankUpdate(*j_);
+    g.triangularView<Eigen::StrictlyUpper>() = g.transpose();
+  }
+
+ private:
+  const Matrix* j_;
+  bool average_;
+  double scale_;
+  Vector u_;
+  Matrix a_;
+};
+
+/// The LowRankFactor concept (low_rank_factor.hpp) over a source that provides Input::gram.
+class SourceFactor {
+ public:
+  explicit SourceFactor(SystemSource& s) : s_(&s) {}
+  Eigen::Index rows() const { return s_->factor_rows(); }
+  Eigen::Index cols() const { return s_->size(); }
+  void multiply(ConstVectorRef v, VectorRef u) const { s_->factor_multiply(v, u); }
+  void multiply_transpose(ConstVectorRef u, VectorRef v) const {
+    s_->factor_multiply_transpose(u, v);
+  }
+  void gram(Matrix& g) const { s_->gram(g); }
+
+ private:
+  SystemSource* s_;
+};
+
+}  // namespace fisherkit::solvers

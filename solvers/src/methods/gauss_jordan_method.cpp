@@ -1,0 +1,22 @@
+// The paper's "true inverse": Gauss-Jordan inversion of the explicit A + d I, then x = (A + dI)⁻¹
+// b.
+#include "exact_method.hpp"
+#include "fisherkit/solvers/gauss_jordan.hpp"
+
+namespace fisherkit::solvers {
+
+extern const MethodInfo gauss_jordan_method{
+    "gauss-jordan",
+    "Gauss-Jordan inverse with partial pivoting (the paper's explicit inverse)",
+    {Input::matrix},
+    /*exact=*/true,
+    /*singular_ok=*/false,
+    /*needs_positive_damping=*/false,
+    [](const MethodSettings&) {
+      return detail::make_stateless(gauss_jordan_method,
+                                    [](SystemSource& s, ConstVectorRef b, double d) {
+                                      return gauss_jordan_solve(s.matrix(), b, d);
+                                    });
+    }};
+
+}  // namespace fisherkit::solvers
