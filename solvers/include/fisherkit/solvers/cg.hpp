@@ -17,7 +17,6 @@
 #include "fisherkit/solvers/solve_result.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -61,7 +60,8 @@ template <LinearOperator Op>
 void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
         SolveResult& result) {
   using Index = Eigen::Index;
-  const auto t_start = std::chrono::steady_clock::now();
+  using detail::KrylovStop;
+  detail::KrylovSolve solve(result);
   const Index n = op.size();
   detail::check_krylov_arguments("cg", n, b.size(), opt.x0, opt.damping, opt.rtol, opt.maxit);
   const double d = opt.damping;
@@ -70,57 +70,23 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
   const bool warm = opt.x0.size() != 0;
 
   ws.resize(n, precond);
+  const std::optional<double> b_norm =
+      detail::begin_solve(b, opt.x0, opt.record_history, maxit, 200, result, solve);
+  if (!b_norm) return;
+  const double bnorm = *b_norm;
   Vector& x = result.x;
-  x.resize(n);
-  detail::reset_stats(result.stats);
   SolveStats& st = result.stats;
   std::vector<double>& hist = st.residual_history;
-  if (opt.record_history) hist.reserve(static_cast<std::size_t>(maxit) + 1);
-  result.message.reserve(200);
-  std::int64_t napps = 0;
   char msg[200];
-  Status status = Status::max_iterations;
-  const char* text = "the iteration limit was reached";
+  Status status = detail::status_of(KrylovStop::max_iterations);
+  const char* text = detail::message_of(KrylovStop::max_iterations, 0, msg);
 
-  auto finish = [&](Status s, const char* t) {
-    result.status = s;
-    result.message.assign(t);
-    st.operator_applications = napps;
-    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  };
-
-  if (!b.allFinite()) {
-    x.setZero();
-    return finish(Status::non_finite, "right-hand side b is not finite");
-  }
-  if (warm && !opt.x0.allFinite()) {
-    x.setZero();
-    return finish(Status::non_finite, "warm start x0 is not finite");
-  }
-  const double bnorm = b.norm();
-  if (bnorm == 0) {
-    x.setZero();
-    if (opt.record_history) hist.push_back(0.0);
-    return finish(Status::zero_rhs, "b = 0: the exact solution is x = 0");
-  }
-
-  double* const xp = x.data();
-  double* const rp = ws.r.data();
-  double* const pp = ws.p.data();
-  double* const qp = ws.q.data();
-  const double* bp = b.data();
+  // ---- r0 = b − (A + dI) x0 (x0 = 0 without a warm start) and the test before iterating ---------
   double rr = 0;
   if (warm) {
-    x = opt.x0;
-    op.apply(x, ws.q);
-    ++napps;
-    rr = detail::fused_sum(n, [&](Index i) {
-      const double t = bp[i] - qp[i] - d * xp[i];
-      rp[i] = t;
-      return t * t;
-    });
+    rr = detail::warm_start_residual(op, b, opt.x0, d, x, ws.q, ws.r, solve);
     if (!std::isfinite(rr))
-      return finish(Status::non_finite, "operator output is not finite at iteration 0");
+      return solve.finish(Status::non_finite, detail::kOperatorNotFiniteAtStart);
   } else {
     x.setZero();
     ws.r = b;
@@ -130,42 +96,37 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
   double rnorm = std::sqrt(rr);
   st.rnorm = rnorm;
   if (opt.record_history) hist.push_back(rnorm);
-  if (rnorm <= threshold) {
-    st.true_residual_norm = rnorm;
-    st.xnorm = x.norm();
-    return finish(rnorm == 0 ? Status::solved_eps : Status::solved_rtol,
-                  "the warm start x0 already satisfies ||b - (A + dI) x0|| <= rtol ||b||");
-  }
+  if (detail::start_meets_rtol(rnorm, opt.rtol, bnorm, result, solve)) return;
 
   double rho = rr;
   if (precond) {
-    opt.preconditioner(ws.r, ws.z);
-    rho = ws.r.dot(ws.z);
-    if (!std::isfinite(rho))
-      return finish(Status::non_finite, "preconditioner output is not finite at iteration 0");
-    if (rho <= 0)
-      return finish(Status::breakdown,
-                    "the preconditioner is not positive definite (r'M^-1 r <= 0 at iteration 0)");
+    const std::optional<double> q =
+        detail::precondition_start(opt.preconditioner, ws.r, ws.z, solve);
+    if (!q) return;
+    rho = *q;
     ws.p = ws.z;
   } else {
     ws.p = ws.r;
   }
 
+  // ---- the iterations ---------------------------------------------------------------------------
+  double* const xp = x.data();
+  double* const rp = ws.r.data();
+  double* const pp = ws.p.data();
+  double* const qp = ws.q.data();
   int k = 0;
   bool stopped = false;
   while (!stopped) {
     ++k;
-    op.apply(ws.p, ws.q);
-    ++napps;
+    solve.apply(op, ws.p, ws.q);
     const double pq = detail::fused_sum(n, [&](Index i) {
       const double t = qp[i] + d * pp[i];
       qp[i] = t;
       return pp[i] * t;
     });
     if (!std::isfinite(pq)) {
-      std::snprintf(msg, sizeof msg, "operator output is not finite at iteration %d", k);
-      status = Status::non_finite;
-      text = msg;
+      status = detail::status_of(KrylovStop::operator_non_finite);
+      text = detail::message_of(KrylovStop::operator_non_finite, k, msg);
       --k;
       break;
     }
@@ -205,8 +166,8 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
     if (opt.callback) {
       const IterationInfo info{k, rnorm, x.norm(), 0.0, 0.0, x};
       if (opt.callback(info) && !stopped) {
-        status = Status::user_stopped;
-        text = "stopped by the callback";
+        status = detail::status_of(KrylovStop::user);
+        text = detail::message_of(KrylovStop::user, k, msg);
         stopped = true;
       }
     }
@@ -219,9 +180,8 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
       rho_new = ws.r.dot(ws.z);
       zp = ws.z.data();
       if (!std::isfinite(rho_new)) {
-        std::snprintf(msg, sizeof msg, "preconditioner output is not finite at iteration %d", k);
-        status = Status::non_finite;
-        text = msg;
+        status = detail::status_of(KrylovStop::preconditioner_non_finite);
+        text = detail::message_of(KrylovStop::preconditioner_non_finite, k, msg);
         break;
       }
       if (rho_new <= 0) {
@@ -239,21 +199,17 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
     detail::fused_for(n, [&](Index i) { pp[i] = zp[i] + beta * pp[i]; });
   }
 
+  // ---- statistics and the direct residual at exit -----------------------------------------------
   st.iterations = k;
   st.rnorm = rnorm;
   st.xnorm = x.norm();
   if (opt.verify_at_exit && status != Status::non_finite) {
-    op.apply(x, ws.q);
-    ++napps;
-    const double tr = detail::fused_sum(n, [&](Index i) {
-      const double t = bp[i] - qp[i] - d * xp[i];
-      return t * t;
-    });
+    const double tr = detail::exit_residual(op, b, x, d, ws.q, solve);
     if (!std::isfinite(tr))
-      return finish(Status::non_finite, "operator output is not finite at the exit residual check");
+      return solve.finish(Status::non_finite, detail::kOperatorNotFiniteAtExit);
     st.true_residual_norm = std::sqrt(tr);
   }
-  finish(status, text);
+  solve.finish(status, text);
 }
 
 /// CG with a caller-owned workspace (reused across solves).

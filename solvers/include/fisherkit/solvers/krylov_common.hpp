@@ -1,15 +1,25 @@
 #pragma once
 // What the Krylov solvers (minres_qlp.hpp, cg.hpp) share: the preconditioner and callback types,
-// the per-iteration information handed to callbacks, and argument checking.
+// the per-iteration information handed to callbacks, and (in `detail`) the parts of a solve that do
+// not depend on the method: argument checking, the bookkeeping of a solve (clock, operator count,
+// how it ends), the prologue (non-finite input, b = 0), the warm-start residual r0 = b − (A + dI)
+// x0 and its test, the preconditioner's first application, the direct residual at exit, and the
+// statuses and messages of the stops both methods share.
 
+#include "fisherkit/solvers/detail/vector_kernels.hpp"
 #include "fisherkit/solvers/linear_operator.hpp"
 #include "fisherkit/solvers/solve_result.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace fisherkit::solvers {
 
@@ -67,6 +77,176 @@ inline void reset_stats(SolveStats& s) {
   history.clear();
   s = SolveStats{};
   s.residual_history = std::move(history);
+}
+
+/// One Krylov solve's bookkeeping: the clock (started on construction), the count of operator
+/// applications, and the end of the solve: status, message, count and wall time into the result.
+class KrylovSolve {
+ public:
+  explicit KrylovSolve(SolveResult& result) : result_(result) {}
+
+  /// Applies the operator to exactly the vectors given, counting the application.
+  template <LinearOperator Op, class X, class Y>
+  void apply(const Op& op, X& x, Y& y) {
+    op.apply(x, y);
+    ++applications;
+  }
+
+  void finish(Status s, const char* text) {
+    result_.status = s;
+    result_.message.assign(text);
+    result_.stats.operator_applications = applications;
+    result_.stats.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start_).count();
+  }
+
+  std::int64_t applications = 0;
+
+ private:
+  SolveResult& result_;
+  std::chrono::steady_clock::time_point t_start_ = std::chrono::steady_clock::now();
+};
+
+/// The stops both methods share, with their statuses and messages.
+enum class KrylovStop {
+  operator_non_finite,        ///< NaN or Inf in an operator output during the iterations
+  preconditioner_non_finite,  ///< NaN or Inf in a preconditioner output during the iterations
+  max_iterations,             ///< the iteration cap
+  user,                       ///< the callback asked to stop
+};
+
+inline Status status_of(KrylovStop stop) {
+  switch (stop) {
+    case KrylovStop::operator_non_finite:
+    case KrylovStop::preconditioner_non_finite: return Status::non_finite;
+    case KrylovStop::max_iterations: return Status::max_iterations;
+    case KrylovStop::user: return Status::user_stopped;
+  }
+  return Status::max_iterations;
+}
+
+/// The message of a shared stop at (1-based) `iteration`; `buffer` holds it when it has a number.
+template <std::size_t N>
+const char* message_of(KrylovStop stop, int iteration, char (&buffer)[N]) {
+  switch (stop) {
+    case KrylovStop::operator_non_finite:
+      std::snprintf(buffer, N, "operator output is not finite at iteration %d", iteration);
+      return buffer;
+    case KrylovStop::preconditioner_non_finite:
+      std::snprintf(buffer, N, "preconditioner output is not finite at iteration %d", iteration);
+      return buffer;
+    case KrylovStop::max_iterations: return "the iteration limit was reached";
+    case KrylovStop::user: return "stopped by the callback";
+  }
+  return "";
+}
+
+/// Messages of the ends before the first iteration and at the exit check (both methods).
+inline constexpr const char* kOperatorNotFiniteAtStart =
+    "operator output is not finite at iteration 0";
+inline constexpr const char* kOperatorNotFiniteAtExit =
+    "operator output is not finite at the exit residual check";
+inline constexpr const char* kWarmStartSatisfies =
+    "the warm start x0 already satisfies ||b - (A + dI) x0|| <= rtol ||b||";
+
+/// The prologue of every Krylov solve: sizes x, resets the statistics (keeping the history's
+/// storage, reserved for `maxit` + 1 entries when recorded) and the message, then ends the solve
+/// when b or x0 is not finite (x = 0, Status::non_finite) or b = 0 (x = 0, Status::zero_rhs, even
+/// with x0). Returns ‖b‖, or nothing when the solve has ended.
+inline std::optional<double> begin_solve(ConstVectorRef b, const Vector& x0, bool record_history,
+                                         int maxit, std::size_t message_capacity,
+                                         SolveResult& result, KrylovSolve& solve) {
+  Vector& x = result.x;
+  x.resize(b.size());
+  reset_stats(result.stats);
+  std::vector<double>& hist = result.stats.residual_history;
+  if (record_history) hist.reserve(static_cast<std::size_t>(maxit) + 1);
+  result.message.reserve(message_capacity);
+
+  if (!b.allFinite()) {
+    x.setZero();
+    solve.finish(Status::non_finite, "right-hand side b is not finite");
+    return std::nullopt;
+  }
+  if (x0.size() != 0 && !x0.allFinite()) {
+    x.setZero();
+    solve.finish(Status::non_finite, "warm start x0 is not finite");
+    return std::nullopt;
+  }
+  const double bnorm = b.norm();
+  if (bnorm == 0) {
+    x.setZero();
+    if (record_history) hist.push_back(0.0);
+    solve.finish(Status::zero_rhs, "b = 0: the exact solution is x = 0");
+    return std::nullopt;
+  }
+  return bnorm;
+}
+
+/// r = b − ax − d x in one pass, given ax = A x; r may be ax itself. Returns ‖r‖² (four partial
+/// sums, see vector_kernels.hpp): not finite when ax is not.
+inline double shifted_residual(ConstVectorRef b, const Vector& ax, const Vector& x, double d,
+                               Vector& r) {
+  const double* bp = b.data();
+  const double* axp = ax.data();
+  const double* xp = x.data();
+  double* rp = r.data();
+  return fused_sum(b.size(), [&](Eigen::Index i) {
+    const double t = bp[i] - axp[i] - d * xp[i];
+    rp[i] = t;
+    return t * t;
+  });
+}
+
+/// The warm start: x = x0 and r0 = b − (A + dI) x0 into r (one application, A x0 into `ax`).
+/// Returns ‖r0‖²; when it is not finite the caller ends the solve (kOperatorNotFiniteAtStart).
+template <LinearOperator Op>
+double warm_start_residual(const Op& op, ConstVectorRef b, const Vector& x0, double d, Vector& x,
+                           Vector& ax, Vector& r, KrylovSolve& solve) {
+  x = x0;
+  solve.apply(op, x, ax);
+  return shifted_residual(b, ax, x, d, r);
+}
+
+/// The test before the first iteration: when ‖r0‖ ≤ rtol ‖b‖ the solve ends with x as it is
+/// (x0) after 0 iterations, solved_eps when r0 = 0 and solved_rtol otherwise. Returns whether it
+/// ended.
+inline bool start_meets_rtol(double r0norm, double rtol, double bnorm, SolveResult& result,
+                             KrylovSolve& solve) {
+  if (!(r0norm <= rtol * bnorm)) return false;
+  result.stats.true_residual_norm = r0norm;
+  result.stats.xnorm = result.x.norm();
+  solve.finish(r0norm == 0 ? Status::solved_eps : Status::solved_rtol, kWarmStartSatisfies);
+  return true;
+}
+
+/// The preconditioner's first application: z = M⁻¹ r and rᵀz. Ends the solve when rᵀz is not
+/// finite (non_finite) or not positive (breakdown: M is not positive definite); returns rᵀz, or
+/// nothing when the solve has ended.
+inline std::optional<double> precondition_start(const Preconditioner& minv, const Vector& r,
+                                                Vector& z, KrylovSolve& solve) {
+  minv(r, z);
+  const double q = r.dot(z);
+  if (!std::isfinite(q)) {
+    solve.finish(Status::non_finite, "preconditioner output is not finite at iteration 0");
+    return std::nullopt;
+  }
+  if (q <= 0) {
+    solve.finish(Status::breakdown,
+                 "the preconditioner is not positive definite (r'M^-1 r <= 0 at iteration 0)");
+    return std::nullopt;
+  }
+  return q;
+}
+
+/// The direct residual at exit: r = b − (A + dI) x into r (one application; r receives A x
+/// first). Returns ‖r‖²; when it is not finite the caller ends the solve
+/// (kOperatorNotFiniteAtExit).
+template <LinearOperator Op>
+double exit_residual(const Op& op, ConstVectorRef b, const Vector& x, double d, Vector& r,
+                     KrylovSolve& solve) {
+  solve.apply(op, x, r);
+  return shifted_residual(b, r, x, d, r);
 }
 
 }  // namespace detail

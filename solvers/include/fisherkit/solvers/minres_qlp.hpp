@@ -49,13 +49,13 @@
 #include "fisherkit/solvers/solve_result.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace fisherkit::solvers {
 
@@ -120,6 +120,431 @@ enum class QlpStop {
   user,
 };
 
+// The scalar state of one solve, named as in SOL's minresQLP.m (its variable in parentheses where
+// the spelling differs). Iteration k builds column k of the Lanczos tridiagonal T_k (β_k, α_k,
+// β_{k+1}), reduces it by the left reflections Q_k to upper-tridiagonal R_k (QR), turns R_k into
+// lower-tridiagonal L_k by the right reflections P_k (R_k = L_k P_k, the "LQ" of "QLP"), and solves
+// L_k u = t_k, t_k = τ-vector, by forward substitution for its last three components.
+struct QlpState {
+  QlpState(double beta1, double rhs_norm_)
+      : rhs_norm(rhs_norm_),
+        betan(beta1),
+        phi(beta1),
+        rnorm(beta1),
+        relres(rnorm / rhs_norm_),
+        rnorml(rnorm) {}
+
+  double rhs_norm;  // ‖b‖ in the norm of the residuals (M⁻¹-norm with a preconditioner)
+  int itn = 0;      // k
+  int qlpiter = 0;  // QLP iterations so far (the switch from MINRES is one-way)
+
+  // Lanczos: β_{k−1} (betal), β_k (beta), β_{k+1} (betan), α_k (alfa); ‖(β_k, α_k, β_{k+1})‖.
+  double beta = 0, betan, betal = 0, alfa = 0, pnorm = 0;
+  // Left reflection Q_k = [c_k s_k; s_k −c_k] (cs, sn), the entries of R_k it makes:
+  // δ_k (dlta, also dlta_QLP before the right reflections), γ̄_k (gbar), ε_k (epln), and for the
+  // next column δ̄_{k+1} (dltan), ε_{k+1} (eplnn); γ_k, γ_{k−1}, γ_{k−2} (gama, gamal, gamal2;
+  // gama_tmp is γ_k before P_{k−2,k}); the right-hand side τ_k, τ_{k−1}, τ_{k−2} and φ_k = ‖r_k‖.
+  double cs = -1, sn = 0;
+  double dltan = 0, eplnn = 0, epln = 0, dlta = 0, dlta_qlp = 0, gbar = 0;
+  double gama = 0, gamal = 0, gamal2 = 0, gama_tmp = 0;
+  double tau = 0, taul = 0, taul2 = 0, phi;
+  // Right reflections P_{k−2,k} (cr1, sr1 after P_{k−1,k+1} becomes it) and P_{k−1,k} (cr2,
+  // sr2), and the sub-diagonals of L_k they make: η_k, ϑ_k (eta, vepln) and their lags.
+  double cr1 = -1, sr1 = 0, cr2 = -1, sr2 = 0;
+  double eta = 0, etal = 0, etal2 = 0, vepln = 0, veplnl = 0, veplnl2 = 0;
+  // The last components of u (L_k u = t): u_k, u_{k−1}, …, u_{k−4}.
+  double u = 0, ul = 0, ul2 = 0, ul3 = 0, ul4 = 0;
+  // Norm estimates: ‖x_k‖, ‖x_{k−2}‖ (xl2norm), ‖A‖, cond(A), min |diag(L)| (gmin, gminl).
+  double xnorm = 0, xl2norm = 0, anorm = 0, acond = 1, gmin = 0, gminl = 0;
+  double rnorm, relres, relresl = 0, relAresl = 0;
+  // What a switch from MINRES to QLP directions at the next step needs (minresQLP.m's *_QLP).
+  double gamal_qlp = 0, vepln_qlp = 0, gama_qlp = 0, ul_qlp = 0, u_qlp = 0;
+  // The previous iterate's estimates, reported when the solver backs up.
+  double acondl = 1, rnorml, arnorml = 0;
+  bool likels = false, backed_up = false, x_not_updated = false;
+};
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+/// The Lanczos step (minresQLP.m "Lanczos"): y = (A + dI) v_k − (β_k/β_{k−1}) r1 − (α_k/β_k) r2
+/// in two fused passes, α_k = v_kᵀ(A + dI) v_k, then r1 ← r2, r2 ← y and β_{k+1} = ‖r2‖ (with a
+/// preconditioner √(r2ᵀ M⁻¹ r2), z = M⁻¹ r2). Returns running, or the failure that stopped it
+/// (β_{k+1} is then left as it was).
+template <LinearOperator Op>
+QlpStop lanczos_step(const Op& op, double d, const Preconditioner& minv, MinresQlpWorkspace& ws,
+                     QlpState& s, KrylovSolve& solve) {
+  using Index = Eigen::Index;
+  const Index n = ws.v.size();
+  s.betal = s.beta;
+  s.beta = s.betan;
+  solve.apply(op, ws.v, ws.y);
+  const double c1 = s.itn >= 2 ? s.beta / s.betal : 0.0;
+  const double* vp = ws.v.data();
+  const double* r1p = ws.r1.data();
+  double* yp = ws.y.data();
+  s.alfa = fused_sum(n, [&](Index i) {
+    const double t = yp[i] + d * vp[i] - c1 * r1p[i];
+    yp[i] = t;
+    return vp[i] * t;
+  });
+  if (!std::isfinite(s.alfa)) return QlpStop::operator_non_finite;
+  const double c2 = s.alfa / s.beta;
+  const double* r2p = ws.r2.data();
+  const double yy = fused_sum(n, [&](Index i) {
+    const double t = yp[i] - c2 * r2p[i];
+    yp[i] = t;
+    return t * t;
+  });
+  ws.r1.swap(ws.r2);  // r1 ← r2, r2 ← y, y ← free
+  ws.r2.swap(ws.y);
+  double bsq = yy;
+  if (minv) {
+    minv(ws.r2, ws.z);
+    bsq = ws.r2.dot(ws.z);
+    if (!std::isfinite(bsq))
+      return std::isfinite(yy) ? QlpStop::preconditioner_non_finite : QlpStop::operator_non_finite;
+    if (bsq < 0) return QlpStop::preconditioner_indefinite;
+  } else if (!std::isfinite(bsq)) {
+    return QlpStop::operator_non_finite;
+  }
+  s.betan = std::sqrt(bsq);
+  return QlpStop::running;
+}
+
+/// β₂ = 0 at the first step without a preconditioner: b is an eigenvector of A + dI (r1 holds the
+/// initial residual), so x = x + r1 / α₁ exactly (flag −1), or (A + dI) b = 0 and x = 0 is the
+/// minimum-length least-squares solution (flag 0).
+inline QlpStop first_step_eigenvector(const MinresQlpWorkspace& ws, Vector& x, QlpState& s,
+                                      double beta1) {
+  QlpStop flag;
+  if (s.alfa == 0) {
+    flag = QlpStop::ab_zero;
+    s.rnorm = beta1;
+  } else {
+    x += ws.r1 / s.alfa;
+    flag = QlpStop::beta2_zero_eigenvector;
+    s.rnorm = 0;
+  }
+  s.anorm = std::abs(s.alfa);
+  s.xnorm = x.norm();
+  return flag;
+}
+
+/// The previous left reflection Q_{k−1} on column k of T_k, then the new one Q_k, which zeroes
+/// β_{k+1} (minresQLP.m "Previous left reflection" and "Current left reflection"): δ_k, γ̄_k,
+/// ε_{k+1}, δ̄_{k+1}, γ_k = ‖(γ̄_k, β_{k+1})‖; τ_k = c_k φ_{k−1}, φ_k = s_k φ_{k−1}.
+inline void left_reflections(QlpState& s) {
+  s.pnorm = s.itn == 1 ? std::hypot(s.alfa, s.betan) : norm3(s.beta, s.alfa, s.betan);
+  const double dbar = s.dltan;
+  s.dlta = s.cs * dbar + s.sn * s.alfa;
+  s.epln = s.eplnn;
+  s.gbar = s.sn * dbar - s.cs * s.alfa;
+  s.eplnn = s.sn * s.betan;
+  s.dltan = -s.cs * s.betan;
+  s.dlta_qlp = s.dlta;
+  s.gamal2 = s.gamal;
+  s.gamal = s.gama;
+  sym_ortho(s.gbar, s.betan, s.cs, s.sn, s.gama);
+  s.gama_tmp = s.gama;
+  s.taul2 = s.taul;
+  s.taul = s.tau;
+  s.tau = s.cs * s.phi;
+  s.phi = s.sn * s.phi;
+}
+
+/// The previous right reflection P_{k−2,k}, then the current one P_{k−1,k} (minresQLP.m "Previous
+/// right reflection" and "Current right reflection"): the new row of L_k, (η_k, ϑ_k, γ_k), and
+/// γ_{k−1} final.
+inline void right_reflections(QlpState& s) {
+  if (s.itn > 2) {
+    s.veplnl2 = s.veplnl;
+    s.etal2 = s.etal;
+    s.etal = s.eta;
+    const double dlta_tmp = s.sr2 * s.vepln - s.cr2 * s.dlta;
+    s.veplnl = s.cr2 * s.vepln + s.sr2 * s.dlta;
+    s.dlta = dlta_tmp;
+    s.eta = s.sr2 * s.gama;
+    s.gama = -s.cr2 * s.gama;
+  }
+  if (s.itn > 1) {
+    double r = 0;
+    sym_ortho(s.gamal, s.dlta, s.cr1, s.sr1, r);
+    s.gamal = r;
+    s.vepln = s.sr1 * s.gama;
+    s.gama = -s.cr1 * s.gama;
+  }
+}
+
+/// Forward substitution L_k u = t for u_{k−2} and u_{k−1} (final) and u_k (minresQLP.m "Update
+/// xnorm"), with the guards that drop u_k: T_k numerically singular (|γ_k| at rounding level,
+/// flag 9), ‖x‖ past maxxnorm on a least-squares-like problem (flag 6), or relAres turned upward
+/// on a least-squares problem (see the header). Then ‖x_{k−2}‖ and ‖x_k‖. Returns the flag.
+inline QlpStop solve_last_components(QlpState& s, double maxxnorm) {
+  QlpStop flag = QlpStop::running;
+  s.ul4 = s.ul3;
+  s.ul3 = s.ul2;
+  if (s.itn > 2) s.ul2 = (s.taul2 - s.etal2 * s.ul4 - s.veplnl2 * s.ul3) / s.gamal2;
+  if (s.itn > 1) s.ul = (s.taul - s.etal * s.ul3 - s.veplnl * s.ul2) / s.gamal;
+  const double xnorm_tmp = norm3(s.xl2norm, s.ul2, s.ul);
+  // "Looks like least squares": the lagged ‖A r‖ test is ahead of the residual test. The
+  // residual is measured against ‖b‖ alone (the reference divides by ‖A‖ ‖x‖ + ‖b‖ too, which
+  // shrinks exactly when a near-null component makes x explode, hiding the LS character).
+  s.likels = s.relAresl < s.rnorm / s.rhs_norm;
+  // A diagonal of L at rounding level relative to ‖A‖ means T_k is numerically singular: drop
+  // the component (scale-invariant form of the reference's |γ| > eps test).
+  const double gama_floor = kEps * std::max(s.anorm, s.pnorm);
+  // On a least-squares problem the lagged relAres (its value for this step is known already)
+  // falls until T_k's near-null Ritz value has converged; from then on rounding, amplified by
+  // 1/|γ_k|, makes it and the error of x grow each step (see the header). Stop at the turn.
+  const double anorm_now = std::max({s.anorm, s.pnorm, std::abs(s.gama)});
+  const double ls_turn_gamma = std::sqrt(kEps);
+  const bool ls_turned = s.likels && s.itn > 2 &&
+                         std::hypot(s.gbar, s.dltan) / anorm_now > s.relAresl &&
+                         std::abs(s.gama) <= ls_turn_gamma * anorm_now;
+  if (ls_turned) {
+    s.u = 0;
+    flag = QlpStop::ls_stalled;
+  } else if (std::abs(s.gama) > gama_floor && xnorm_tmp < maxxnorm) {
+    s.u = (s.tau - s.eta * s.ul2 - s.vepln * s.ul) / s.gama;
+    if (std::hypot(xnorm_tmp, s.u) > maxxnorm && s.likels) {
+      s.u = 0;
+      flag = QlpStop::xnorm;
+    }
+  } else {
+    s.u = 0;
+    flag = QlpStop::singular;
+  }
+  s.xl2norm = std::hypot(s.xl2norm, s.ul2);
+  s.xnorm = norm3(s.xl2norm, s.ul, s.u);
+  return flag;
+}
+
+/// The MINRES update (minresQLP.m "MINRES updates"): w_k = (v_k − ε_k w_{k−2} − δ_k w_{k−1}) / γ_k
+/// and x_k = x_{k−1} + τ_k w_k, with v_{k+1} = src / β_{k+1} formed in the same pass. When ‖x‖
+/// would pass maxxnorm the step is not taken (x stays x_{k−1}, flag 6).
+inline void minres_update(MinresQlpWorkspace& ws, Vector& x, const double* src, double inv_betan,
+                          double maxxnorm, QlpState& s, QlpStop& flag) {
+  const double scale = s.gama_tmp > 0 ? 1.0 / s.gama_tmp : 0.0;
+  double step = s.tau;
+  if (!(s.xnorm < maxxnorm)) {
+    step = 0;  // x would grow past maxxnorm: keep x_{k−1}
+    flag = QlpStop::xnorm;
+    s.x_not_updated = true;
+  }
+  double* xp = x.data();
+  double* vp = ws.v.data();
+  const double* wlp = ws.wl.data();  // w_{k−2}
+  const double* wp = ws.w.data();    // w_{k−1}
+  double* wl2p = ws.wl2.data();      // w_{k−3}, no longer needed: receives w_k
+  const double e = s.epln, dq = s.dlta_qlp;
+  fused_for(x.size(), [&](Eigen::Index i) {
+    const double wn = (vp[i] - e * wlp[i] - dq * wp[i]) * scale;
+    wl2p[i] = wn;
+    xp[i] += step * wn;
+    vp[i] = src[i] * inv_betan;
+  });
+  ws.wl2.swap(ws.wl);  // (wl2, wl, w) ← (w_{k−2}, w_{k−1}, w_k)
+  ws.wl.swap(ws.w);
+}
+
+/// On the first QLP iteration, turns the MINRES directions into QLP ones with the quantities saved
+/// at the previous step (minresQLP.m "MINRES-QLP updates", QLPiter == 1): w_{k−2} = γ_{k−2} w_{k−2}
+/// + ϑ_{k−1} w_{k−1} (k > 2), w_{k−1} = γ_{k−1} w_{k−1}, and x_{k−2} = x_{k−1} − u_{k−2} w_{k−2}
+/// − u_{k−1} w_{k−1} into wl2's storage, which holds x_{k−2} from then on.
+inline void switch_to_qlp_directions(MinresQlpWorkspace& ws, const Vector& x, const QlpState& s) {
+  if (s.itn > 1) {
+    const double a = s.gamal_qlp, bq = s.vepln_qlp, g = s.gama_qlp, c1 = s.ul_qlp, c0 = s.u_qlp;
+    const bool rebuild_wl = s.itn > 2;
+    const double* xp = x.data();
+    double* wp = ws.w.data();
+    double* wlp = ws.wl.data();
+    double* xl2p = ws.wl2.data();
+    fused_for(x.size(), [&](Eigen::Index i) {
+      const double wli = rebuild_wl ? a * wlp[i] + bq * wp[i] : wlp[i];
+      const double wi = g * wp[i];
+      wlp[i] = wli;
+      wp[i] = wi;
+      xl2p[i] = xp[i] - c1 * wli - c0 * wi;
+    });
+  } else {
+    ws.wl2.setZero();
+  }
+}
+
+/// The QLP update (minresQLP.m "MINRES-QLP updates"): P_{k−2,k} and P_{k−1,k} applied to
+/// (w_{k−2}, w_{k−1}, v_k) give the new (w_{k−2}, w_{k−1}, w_k); x_{k−2} += u_{k−2} w_{k−2} is
+/// final and x_k = x_{k−2} + u_{k−1} w_{k−1} + u_k w_k; v_{k+1} = src / β_{k+1} in the same pass.
+inline void qlp_update(MinresQlpWorkspace& ws, Vector& x, const double* src, double inv_betan,
+                       const QlpState& s) {
+  using Index = Eigen::Index;
+  const Index n = x.size();
+  double* xp = x.data();
+  double* vp = ws.v.data();
+  double* wp = ws.w.data();
+  double* wlp = ws.wl.data();
+  double* xl2p = ws.wl2.data();
+  const double c_1 = s.cr1, s_1 = s.sr1, c_2 = s.cr2, s_2 = s.sr2, a2 = s.ul2, a1 = s.ul, a0 = s.u;
+  if (s.itn == 1) {
+    fused_for(n, [&](Index i) {
+      const double w2n = wlp[i];
+      const double w1n = s_1 * vp[i];
+      const double w0n = -c_1 * vp[i];
+      wlp[i] = w1n;
+      wp[i] = w0n;
+      xl2p[i] += a2 * w2n;
+      xp[i] = xl2p[i] + a1 * w1n + a0 * w0n;
+      vp[i] = src[i] * inv_betan;
+    });
+  } else if (s.itn == 2) {
+    fused_for(n, [&](Index i) {
+      const double w2n = wlp[i];
+      const double w1n = c_1 * wp[i] + s_1 * vp[i];
+      const double w0n = s_1 * wp[i] - c_1 * vp[i];
+      wlp[i] = w1n;
+      wp[i] = w0n;
+      xl2p[i] += a2 * w2n;
+      xp[i] = xl2p[i] + a1 * w1n + a0 * w0n;
+      vp[i] = src[i] * inv_betan;
+    });
+  } else {
+    fused_for(n, [&](Index i) {
+      const double w2n = c_2 * wlp[i] + s_2 * vp[i];
+      const double t = s_2 * wlp[i] - c_2 * vp[i];
+      const double w1n = c_1 * wp[i] + s_1 * t;
+      const double w0n = s_1 * wp[i] - c_1 * t;
+      wlp[i] = w1n;
+      wp[i] = w0n;
+      xl2p[i] += a2 * w2n;
+      xp[i] = xl2p[i] + a1 * w1n + a0 * w0n;
+      vp[i] = src[i] * inv_betan;
+    });
+  }
+}
+
+/// The next right reflection P_{k−1,k+1} (on γ_{k−1} and ε_{k+1}), and what a later switch to QLP
+/// directions needs (minresQLP.m "Compute the next right reflection" and the *_QLP saves).
+inline void next_right_reflection(QlpState& s) {
+  const double gamal_tmp = s.gamal;
+  sym_ortho(gamal_tmp, s.eplnn, s.cr2, s.sr2, s.gamal);
+  s.gamal_qlp = gamal_tmp;
+  s.vepln_qlp = s.vepln;
+  s.gama_qlp = s.gama;
+  s.ul_qlp = s.ul;
+  s.u_qlp = s.u;
+}
+
+/// Norm estimates (minresQLP.m "Estimate various norms"): ‖A‖ the largest of the ‖T_k column‖ and
+/// |γ| seen, min |γ| over diag(L_k) and Acond = ‖A‖ / min |γ|; ‖r_k‖ = φ_k (kept when T_k is
+/// singular), relres_k = ‖r_k‖ / (‖A‖ ‖x_k‖ + ‖b‖), the lagged ‖A r_{k−1}‖ = ‖r_{k−1}‖ ‖(γ̄_k,
+/// δ̄_{k+1})‖ and relAres_{k−1} = ‖(γ̄_k, δ̄_{k+1})‖ / ‖A‖.
+inline void estimate_norms(QlpState& s, QlpStop flag) {
+  const double abs_gama = std::abs(s.gama);
+  s.anorm = std::max({s.anorm, s.pnorm, s.gamal, abs_gama});
+  if (s.itn == 1) {
+    s.gmin = s.gama;
+    s.gminl = s.gmin;
+  } else {
+    const double gminl2 = s.gminl;
+    s.gminl = s.gmin;
+    s.gmin = std::min({gminl2, s.gamal, abs_gama});
+  }
+  s.acondl = s.acond;
+  s.acond = s.gmin > 0 ? s.anorm / s.gmin : std::numeric_limits<double>::infinity();
+  s.rnorml = s.rnorm;
+  s.relresl = s.relres;
+  if (flag != QlpStop::singular) s.rnorm = s.phi;
+  s.relres = s.rnorm / (s.anorm * s.xnorm + s.rhs_norm);
+  const double rootl = std::hypot(s.gbar, s.dltan);
+  s.arnorml = s.rnorml * rootl;
+  s.relAresl = s.anorm > 0 ? rootl / s.anorm : 0.0;
+}
+
+/// The stopping tests (minresQLP.m "See if any of the stopping criteria are satisfied"), lowest
+/// priority first so that later ones override; only a running or singular iteration is tested.
+inline QlpStop stopping_tests(const QlpState& s, QlpStop flag, int maxit, double rtol, double beta1,
+                              const MinresQlpOptions& opt) {
+  if (flag == QlpStop::running || flag == QlpStop::singular) {
+    if (s.betan <= kEps * s.anorm) flag = QlpStop::lanczos_end;
+    if (s.itn >= maxit) flag = QlpStop::maxit;
+    if (s.acond >= opt.acondlim) flag = QlpStop::acond;
+    if (s.xnorm >= opt.maxxnorm) flag = QlpStop::xnorm;
+    if (s.anorm * s.xnorm * kEps >= beta1) flag = QlpStop::eigenvector;
+    if (1 + s.relAresl <= 1) flag = QlpStop::ls_eps;
+    if (1 + s.relres <= 1) flag = QlpStop::solved_eps;
+    if (s.relAresl <= rtol) flag = QlpStop::ls_rtol;
+    if (s.relres <= rtol) flag = QlpStop::solved_rtol;
+  }
+  return flag;
+}
+
+/// Backing up (minresQLP.m): the LS, Acond, stalled-LS and (LS-like or x not updated) xnorm exits
+/// judge the previous iterate, so its Acond, ‖r‖ and relres are reported. Returns whether it did.
+inline bool back_up(QlpState& s, QlpStop flag) {
+  if (flag == QlpStop::ls_rtol || flag == QlpStop::ls_eps || flag == QlpStop::acond ||
+      flag == QlpStop::ls_stalled || (flag == QlpStop::xnorm && (s.likels || s.x_not_updated))) {
+    s.backed_up = true;
+    s.acond = s.acondl;
+    s.rnorm = s.rnorml;
+    s.relres = s.relresl;
+    return true;
+  }
+  return false;
+}
+
+/// The status and message of the stop the loop ended on (not for the input failures).
+inline std::pair<Status, const char*> qlp_status(QlpStop flag, bool verify_at_exit) {
+  char unused[1];
+  switch (flag) {
+    case QlpStop::beta2_zero_eigenvector:
+      return {Status::eigenvector, "beta2 = 0: b is an eigenvector of A + dI and x = b / alpha1"};
+    case QlpStop::ab_zero:
+      return {Status::least_squares_eps,
+              "(A + dI) b = 0: x = 0 is the minimum-length least-squares solution"};
+    case QlpStop::solved_rtol:
+      return {Status::solved_rtol, "a solution to (A + dI) x = b found, given rtol"};
+    case QlpStop::solved_eps:
+      return {Status::solved_eps, "a solution to (A + dI) x = b found, given eps"};
+    case QlpStop::ls_rtol:
+      return {Status::least_squares_rtol,
+              "minimum-length solution of the singular least-squares problem, given rtol"};
+    case QlpStop::ls_eps:
+      return {Status::least_squares_eps,
+              "minimum-length solution of the singular least-squares problem, given eps"};
+    case QlpStop::eigenvector:
+      return {Status::eigenvector, "x has converged to an eigenvector of A + dI"};
+    case QlpStop::xnorm: return {Status::xnorm_limit, "the estimate of ||x|| reached maxxnorm"};
+    case QlpStop::acond:
+      return {Status::acond_limit, "the condition estimate Acond reached acondlim"};
+    case QlpStop::maxit:
+      return {status_of(KrylovStop::max_iterations),
+              message_of(KrylovStop::max_iterations, 0, unused)};
+    case QlpStop::singular:
+      return {Status::singular, "the system appears exactly singular (|gamma_k| <= eps ||A||)"};
+    case QlpStop::ls_stalled:
+      return {Status::singular,
+              "singular LS problem: relAres stalled above rtol; x is min-length to attainable "
+              "accuracy"};
+    case QlpStop::lanczos_end:
+      if (verify_at_exit)
+        return {Status::breakdown,
+                "the Lanczos process ended (beta_{k+1} <= eps ||A||) without an acceptable "
+                "solution"};
+      return {Status::least_squares_eps,
+              "the Lanczos process ended (beta_{k+1} <= eps ||A||): x is the minimum-length "
+              "least-squares solution on an invariant Krylov subspace"};
+    case QlpStop::user:
+      return {status_of(KrylovStop::user), message_of(KrylovStop::user, 0, unused)};
+    default: break;
+  }
+  return {Status::max_iterations, ""};
+}
+
+/// The exits on which the direct residuals at exit may show that rtol was met after all.
+inline bool upgradable(QlpStop flag) {
+  return flag == QlpStop::acond || flag == QlpStop::singular || flag == QlpStop::ls_stalled ||
+         flag == QlpStop::maxit || flag == QlpStop::lanczos_end;
+}
+
 }  // namespace detail
 
 /// In-place MINRES-QLP: writes into `result` (reusing its storage) with scratch from `ws`.
@@ -128,14 +553,13 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
                 SolveResult& result) {
   using detail::QlpStop;
   using Index = Eigen::Index;
-  const auto t_start = std::chrono::steady_clock::now();
+  detail::KrylovSolve solve(result);
   const Index n = op.size();
   detail::check_krylov_arguments("minres_qlp", n, b.size(), opt.x0, opt.damping, opt.rtol,
                                  opt.maxit);
   if (!(opt.maxxnorm > 0) || !(opt.acondlim > 0) || !(opt.trancond >= 0))
     throw std::invalid_argument("minres_qlp: maxxnorm and acondlim must be > 0, trancond >= 0");
 
-  constexpr double eps = std::numeric_limits<double>::epsilon();
   const double d = opt.damping;
   const double rtol = opt.rtol;
   const int maxit = opt.maxit.value_or(static_cast<int>(std::min<Index>(4 * n, 1 << 30)));
@@ -143,64 +567,24 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
   const bool warm = opt.x0.size() != 0;
 
   ws.resize(n, precond);
+  const std::optional<double> b_norm =
+      detail::begin_solve(b, opt.x0, opt.record_history, maxit, 320, result, solve);
+  if (!b_norm) return;
+  const double bnorm = *b_norm;
   Vector& x = result.x;
-  x.resize(n);
-  detail::reset_stats(result.stats);
   SolveStats& st = result.stats;
   std::vector<double>& hist = st.residual_history;
-  if (opt.record_history) hist.reserve(static_cast<std::size_t>(maxit) + 1);
-  result.message.reserve(320);
-  std::int64_t napps = 0;
   char msg[320];
 
-  auto finish = [&](Status s, const char* text) {
-    result.status = s;
-    result.message.assign(text);
-    st.operator_applications = napps;
-    st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  };
-
-  // ---- input checks and the right-hand side of the iterated system -------------------------
-  if (!b.allFinite()) {
-    x.setZero();
-    return finish(Status::non_finite, "right-hand side b is not finite");
-  }
-  if (warm && !opt.x0.allFinite()) {
-    x.setZero();
-    return finish(Status::non_finite, "warm start x0 is not finite");
-  }
-  const double bnorm = b.norm();
-  if (bnorm == 0) {
-    x.setZero();
-    if (opt.record_history) hist.push_back(0.0);
-    return finish(Status::zero_rhs, "b = 0: the exact solution is x = 0");
-  }
-
-  Vector& v = ws.v;
-  Vector& z = ws.z;
-  double* const xp = x.data();
+  // ---- the right-hand side of the iterated system: b, or b − (A + dI) x0 with a warm start ------
   if (warm) {
-    x = opt.x0;
-    op.apply(x, ws.y);
-    ++napps;
-    const double* yp = ws.y.data();
-    const double* bp = b.data();
-    double* r2p = ws.r2.data();
-    const double rr = detail::fused_sum(n, [&](Index i) {
-      const double t = bp[i] - yp[i] - d * xp[i];
-      r2p[i] = t;
-      return t * t;
-    });
+    const double rr = detail::warm_start_residual(op, b, opt.x0, d, x, ws.y, ws.r2, solve);
     if (!std::isfinite(rr))
-      return finish(Status::non_finite, "operator output is not finite at iteration 0");
+      return solve.finish(Status::non_finite, detail::kOperatorNotFiniteAtStart);
     const double r0norm = std::sqrt(rr);
     st.rnorm = st.true_residual_norm = r0norm;
     if (opt.record_history) hist.push_back(r0norm);
-    if (r0norm <= rtol * bnorm) {
-      st.xnorm = x.norm();
-      return finish(r0norm == 0 ? Status::solved_eps : Status::solved_rtol,
-                    "the warm start x0 already satisfies ||b - (A + dI) x0|| <= rtol ||b||");
-    }
+    if (detail::start_meets_rtol(r0norm, rtol, bnorm, result, solve)) return;
   } else {
     x.setZero();
     ws.r2 = b;
@@ -208,14 +592,10 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
 
   double beta1 = 0, rhs_norm = 0;
   if (precond) {
-    opt.preconditioner(ws.r2, z);
-    const double q = ws.r2.dot(z);
-    if (!std::isfinite(q))
-      return finish(Status::non_finite, "preconditioner output is not finite at iteration 0");
-    if (q <= 0)
-      return finish(Status::breakdown,
-                    "the preconditioner is not positive definite (r'M^-1 r <= 0 at iteration 0)");
-    beta1 = std::sqrt(q);
+    const std::optional<double> q =
+        detail::precondition_start(opt.preconditioner, ws.r2, ws.z, solve);
+    if (!q) return;
+    beta1 = std::sqrt(*q);
     rhs_norm = beta1;
     if (warm) {  // ‖b‖ in the same M⁻¹-norm as the residuals, for relres
       opt.preconditioner(b, ws.y);
@@ -231,302 +611,43 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
   ws.w.setZero();
   ws.wl.setZero();
   ws.wl2.setZero();
-  v = (precond ? z : ws.r2) / beta1;
+  ws.v = (precond ? ws.z : ws.r2) / beta1;
 
-  // ---- scalar state, named as in the reference codes ------------------------------------------
-  int itn = 0, qlpiter = 0;
+  // ---- the iterations ---------------------------------------------------------------------------
+  detail::QlpState s(beta1, rhs_norm);
   QlpStop flag = QlpStop::running;
-  double beta = 0, betan = beta1, betal = 0, alfa = 0;
-  double tau = 0, taul = 0, taul2 = 0, phi = beta1;
-  double cs = -1, sn = 0, cr1 = -1, sr1 = 0, cr2 = -1, sr2 = 0;
-  double dltan = 0, eplnn = 0, epln = 0, dlta = 0, dlta_qlp = 0, gbar = 0;
-  double gama = 0, gamal = 0, gamal2 = 0, gama_tmp = 0;
-  double eta = 0, etal = 0, etal2 = 0, vepln = 0, veplnl = 0, veplnl2 = 0;
-  double u = 0, ul = 0, ul2 = 0, ul3 = 0, ul4 = 0;
-  double xnorm = 0, xl2norm = 0, anorm = 0, acond = 1, gmin = 0, gminl = 0;
-  double rnorm = beta1, relres = rnorm / rhs_norm, relresl = 0, relAresl = 0;
-  double gamal_qlp = 0, vepln_qlp = 0, gama_qlp = 0, ul_qlp = 0, u_qlp = 0;
-  double acondl = 1, rnorml = rnorm, arnorml = 0;
-  bool likels = false, backed_up = false, x_not_updated = false;
-  const double ls_turn_gamma = std::sqrt(eps);
-
   while (flag == QlpStop::running) {
-    ++itn;
-    // Lanczos step: y = (A + dI) v − (β_k/β_{k−1}) r1 − (α_k/β_k) r2, in two fused passes.
-    betal = beta;
-    beta = betan;
-    op.apply(v, ws.y);
-    ++napps;
-    {
-      const double c1 = itn >= 2 ? beta / betal : 0.0;
-      const double* vp = v.data();
-      const double* r1p = ws.r1.data();
-      double* yp = ws.y.data();
-      alfa = detail::fused_sum(n, [&](Index i) {
-        const double t = yp[i] + d * vp[i] - c1 * r1p[i];
-        yp[i] = t;
-        return vp[i] * t;
-      });
-      if (!std::isfinite(alfa)) {
-        flag = QlpStop::operator_non_finite;
-        break;
-      }
-      const double c2 = alfa / beta;
-      const double* r2p = ws.r2.data();
-      const double yy = detail::fused_sum(n, [&](Index i) {
-        const double t = yp[i] - c2 * r2p[i];
-        yp[i] = t;
-        return t * t;
-      });
-      ws.r1.swap(ws.r2);  // r1 ← r2, r2 ← y, y ← free
-      ws.r2.swap(ws.y);
-      double bsq = yy;
-      if (precond) {
-        opt.preconditioner(ws.r2, z);
-        bsq = ws.r2.dot(z);
-        if (!std::isfinite(bsq)) {
-          flag =
-              std::isfinite(yy) ? QlpStop::preconditioner_non_finite : QlpStop::operator_non_finite;
-          break;
-        }
-        if (bsq < 0) {
-          flag = QlpStop::preconditioner_indefinite;
-          break;
-        }
-      } else if (!std::isfinite(bsq)) {
-        flag = QlpStop::operator_non_finite;
-        break;
-      }
-      betan = std::sqrt(bsq);
-    }
-
-    if (itn == 1 && betan == 0 && !precond) {
-      // b is an eigenvector of A + dI (r1 now holds the initial residual): x = b / α₁ exactly,
-      // or (A + dI) b = 0 and x = 0 is the minimum-length least-squares solution.
-      if (alfa == 0) {
-        flag = QlpStop::ab_zero;
-        rnorm = beta1;
-      } else {
-        x += ws.r1 / alfa;
-        flag = QlpStop::beta2_zero_eigenvector;
-        rnorm = 0;
-      }
-      anorm = std::abs(alfa);
-      xnorm = x.norm();
-      if (opt.record_history) hist.push_back(rnorm);
+    ++s.itn;
+    flag = detail::lanczos_step(op, d, opt.preconditioner, ws, s, solve);
+    if (flag != QlpStop::running) break;
+    if (s.itn == 1 && s.betan == 0 && !precond) {
+      flag = detail::first_step_eigenvector(ws, x, s, beta1);
+      if (opt.record_history) hist.push_back(s.rnorm);
       break;
     }
-    const double pnorm = itn == 1 ? std::hypot(alfa, betan) : detail::norm3(beta, alfa, betan);
-
-    // Previous left reflection Q_{k−1}, then the current one Q_k.
-    const double dbar = dltan;
-    dlta = cs * dbar + sn * alfa;
-    epln = eplnn;
-    gbar = sn * dbar - cs * alfa;
-    eplnn = sn * betan;
-    dltan = -cs * betan;
-    dlta_qlp = dlta;
-    gamal2 = gamal;
-    gamal = gama;
-    detail::sym_ortho(gbar, betan, cs, sn, gama);
-    gama_tmp = gama;
-    taul2 = taul;
-    taul = tau;
-    tau = cs * phi;
-    phi = sn * phi;
-
-    // Previous right reflection P_{k−2,k}, then the current one P_{k−1,k}.
-    if (itn > 2) {
-      veplnl2 = veplnl;
-      etal2 = etal;
-      etal = eta;
-      const double dlta_tmp = sr2 * vepln - cr2 * dlta;
-      veplnl = cr2 * vepln + sr2 * dlta;
-      dlta = dlta_tmp;
-      eta = sr2 * gama;
-      gama = -cr2 * gama;
-    }
-    if (itn > 1) {
-      double r = 0;
-      detail::sym_ortho(gamal, dlta, cr1, sr1, r);
-      gamal = r;
-      vepln = sr1 * gama;
-      gama = -cr1 * gama;
-    }
-
-    // Forward substitution for the last three components of u (L_k u = t); xnorm from them.
-    ul4 = ul3;
-    ul3 = ul2;
-    if (itn > 2) ul2 = (taul2 - etal2 * ul4 - veplnl2 * ul3) / gamal2;
-    if (itn > 1) ul = (taul - etal * ul3 - veplnl * ul2) / gamal;
-    const double xnorm_tmp = detail::norm3(xl2norm, ul2, ul);
-    // "Looks like least squares": the lagged ‖A r‖ test is ahead of the residual test. The
-    // residual is measured against ‖b‖ alone (the reference divides by ‖A‖ ‖x‖ + ‖b‖ too, which
-    // shrinks exactly when a near-null component makes x explode, hiding the LS character).
-    likels = relAresl < rnorm / rhs_norm;
-    // A diagonal of L at rounding level relative to ‖A‖ means T_k is numerically singular: drop
-    // the component (scale-invariant form of the reference's |γ| > eps test).
-    const double gama_floor = eps * std::max(anorm, pnorm);
-    // On a least-squares problem the lagged relAres (its value for this step is known already)
-    // falls until T_k's near-null Ritz value has converged; from then on rounding, amplified by
-    // 1/|γ_k|, makes it and the error of x grow each step (see the header). Stop at the turn.
-    const double anorm_now = std::max({anorm, pnorm, std::abs(gama)});
-    const bool ls_turned = likels && itn > 2 && std::hypot(gbar, dltan) / anorm_now > relAresl &&
-                           std::abs(gama) <= ls_turn_gamma * anorm_now;
-    if (ls_turned) {
-      u = 0;
-      flag = QlpStop::ls_stalled;
-    } else if (std::abs(gama) > gama_floor && xnorm_tmp < opt.maxxnorm) {
-      u = (tau - eta * ul2 - vepln * ul) / gama;
-      if (std::hypot(xnorm_tmp, u) > opt.maxxnorm && likels) {
-        u = 0;
-        flag = QlpStop::xnorm;
-      }
-    } else {
-      u = 0;
-      flag = QlpStop::singular;
-    }
-    xl2norm = std::hypot(xl2norm, ul2);
-    xnorm = detail::norm3(xl2norm, ul, u);
+    detail::left_reflections(s);
+    detail::right_reflections(s);
+    flag = detail::solve_last_components(s, opt.maxxnorm);
 
     // Update w and x; the next Lanczos vector v_{k+1} is formed in the same pass.
-    const double inv_betan = betan > 0 ? 1.0 / betan : 0.0;
-    const double* src = precond ? z.data() : ws.r2.data();
-    double* vp = v.data();
-    if (acond < opt.trancond && flag == QlpStop::running && qlpiter == 0) {
-      const double s = gama_tmp > 0 ? 1.0 / gama_tmp : 0.0;
-      double step = tau;
-      if (!(xnorm < opt.maxxnorm)) {
-        step = 0;  // x would grow past maxxnorm: keep x_{k−1}
-        flag = QlpStop::xnorm;
-        x_not_updated = true;
-      }
-      const double* wlp = ws.wl.data();  // w_{k−2}
-      const double* wp = ws.w.data();    // w_{k−1}
-      double* wl2p = ws.wl2.data();      // w_{k−3}, no longer needed: receives w_k
-      const double e = epln, dq = dlta_qlp;
-      detail::fused_for(n, [&](Index i) {
-        const double wn = (vp[i] - e * wlp[i] - dq * wp[i]) * s;
-        wl2p[i] = wn;
-        xp[i] += step * wn;
-        vp[i] = src[i] * inv_betan;
-      });
-      ws.wl2.swap(ws.wl);  // (wl2, wl, w) ← (w_{k−2}, w_{k−1}, w_k)
-      ws.wl.swap(ws.w);
+    const double inv_betan = s.betan > 0 ? 1.0 / s.betan : 0.0;
+    const double* src = precond ? ws.z.data() : ws.r2.data();
+    if (s.acond < opt.trancond && flag == QlpStop::running && s.qlpiter == 0) {
+      detail::minres_update(ws, x, src, inv_betan, opt.maxxnorm, s, flag);
     } else {
-      ++qlpiter;
-      double* wp = ws.w.data();
-      double* wlp = ws.wl.data();
-      double* xl2p = ws.wl2.data();  // from the first QLP step on, wl2's storage holds x_{k−2}
-      if (qlpiter == 1) {
-        // Turn the MINRES directions into QLP ones, with quantities saved last iteration.
-        if (itn > 1) {
-          const double a = gamal_qlp, bq = vepln_qlp, g = gama_qlp, c1 = ul_qlp, c0 = u_qlp;
-          const bool rebuild_wl = itn > 2;
-          detail::fused_for(n, [&](Index i) {
-            const double wli = rebuild_wl ? a * wlp[i] + bq * wp[i] : wlp[i];
-            const double wi = g * wp[i];
-            wlp[i] = wli;
-            wp[i] = wi;
-            xl2p[i] = xp[i] - c1 * wli - c0 * wi;
-          });
-        } else {
-          ws.wl2.setZero();
-        }
-      }
-      const double c_1 = cr1, s_1 = sr1, c_2 = cr2, s_2 = sr2, a2 = ul2, a1 = ul, a0 = u;
-      if (itn == 1) {
-        detail::fused_for(n, [&](Index i) {
-          const double w2n = wlp[i];
-          const double w1n = s_1 * vp[i];
-          const double w0n = -c_1 * vp[i];
-          wlp[i] = w1n;
-          wp[i] = w0n;
-          xl2p[i] += a2 * w2n;
-          xp[i] = xl2p[i] + a1 * w1n + a0 * w0n;
-          vp[i] = src[i] * inv_betan;
-        });
-      } else if (itn == 2) {
-        detail::fused_for(n, [&](Index i) {
-          const double w2n = wlp[i];
-          const double w1n = c_1 * wp[i] + s_1 * vp[i];
-          const double w0n = s_1 * wp[i] - c_1 * vp[i];
-          wlp[i] = w1n;
-          wp[i] = w0n;
-          xl2p[i] += a2 * w2n;
-          xp[i] = xl2p[i] + a1 * w1n + a0 * w0n;
-          vp[i] = src[i] * inv_betan;
-        });
-      } else {
-        detail::fused_for(n, [&](Index i) {
-          const double w2n = c_2 * wlp[i] + s_2 * vp[i];
-          const double t = s_2 * wlp[i] - c_2 * vp[i];
-          const double w1n = c_1 * wp[i] + s_1 * t;
-          const double w0n = s_1 * wp[i] - c_1 * t;
-          wlp[i] = w1n;
-          wp[i] = w0n;
-          xl2p[i] += a2 * w2n;
-          xp[i] = xl2p[i] + a1 * w1n + a0 * w0n;
-          vp[i] = src[i] * inv_betan;
-        });
-      }
+      ++s.qlpiter;
+      if (s.qlpiter == 1) detail::switch_to_qlp_directions(ws, x, s);
+      detail::qlp_update(ws, x, src, inv_betan, s);
     }
 
-    // Next right reflection P_{k−1,k+1}; keep what a later switch to QLP needs.
-    const double gamal_tmp = gamal;
-    detail::sym_ortho(gamal_tmp, eplnn, cr2, sr2, gamal);
-    gamal_qlp = gamal_tmp;
-    vepln_qlp = vepln;
-    gama_qlp = gama;
-    ul_qlp = ul;
-    u_qlp = u;
-
-    // Norm estimates.
-    const double abs_gama = std::abs(gama);
-    anorm = std::max({anorm, pnorm, gamal, abs_gama});
-    if (itn == 1) {
-      gmin = gama;
-      gminl = gmin;
-    } else {
-      const double gminl2 = gminl;
-      gminl = gmin;
-      gmin = std::min({gminl2, gamal, abs_gama});
-    }
-    acondl = acond;
-    acond = gmin > 0 ? anorm / gmin : std::numeric_limits<double>::infinity();
-    rnorml = rnorm;
-    relresl = relres;
-    if (flag != QlpStop::singular) rnorm = phi;
-    relres = rnorm / (anorm * xnorm + rhs_norm);
-    const double rootl = std::hypot(gbar, dltan);
-    arnorml = rnorml * rootl;
-    relAresl = anorm > 0 ? rootl / anorm : 0.0;
-
-    // Stopping tests, lowest priority first so that later ones override (minresQLP.m).
-    if (flag == QlpStop::running || flag == QlpStop::singular) {
-      if (betan <= eps * anorm) flag = QlpStop::lanczos_end;
-      if (itn >= maxit) flag = QlpStop::maxit;
-      if (acond >= opt.acondlim) flag = QlpStop::acond;
-      if (xnorm >= opt.maxxnorm) flag = QlpStop::xnorm;
-      if (anorm * xnorm * eps >= beta1) flag = QlpStop::eigenvector;
-      if (1 + relAresl <= 1) flag = QlpStop::ls_eps;
-      if (1 + relres <= 1) flag = QlpStop::solved_eps;
-      if (relAresl <= rtol) flag = QlpStop::ls_rtol;
-      if (relres <= rtol) flag = QlpStop::solved_rtol;
-    }
-    // Back up on exits that judge the previous iterate: report it, not this one.
-    if (flag == QlpStop::ls_rtol || flag == QlpStop::ls_eps || flag == QlpStop::acond ||
-        flag == QlpStop::ls_stalled || (flag == QlpStop::xnorm && (likels || x_not_updated))) {
-      backed_up = true;
-      acond = acondl;
-      rnorm = rnorml;
-      relres = relresl;
-    } else if (opt.record_history) {
-      hist.push_back(rnorm);
-    }
+    detail::next_right_reflection(s);
+    detail::estimate_norms(s, flag);
+    flag = detail::stopping_tests(s, flag, maxit, rtol, beta1, opt);
+    if (!detail::back_up(s, flag) && opt.record_history) hist.push_back(s.rnorm);
 
     if (opt.callback) {
-      const IterationInfo info{backed_up ? itn - 1 : itn, rnorm, xnorm, anorm, acond, x};
+      const IterationInfo info{
+          s.backed_up ? s.itn - 1 : s.itn, s.rnorm, s.xnorm, s.anorm, s.acond, x};
       if (opt.callback(info) && flag == QlpStop::running) flag = QlpStop::user;
     }
   }
@@ -535,139 +656,64 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
   const bool failed_input = flag == QlpStop::operator_non_finite ||
                             flag == QlpStop::preconditioner_non_finite ||
                             flag == QlpStop::preconditioner_indefinite;
-  int iters = itn;
-  int qlp = qlpiter;
+  int iters = s.itn;
+  int qlp = s.qlpiter;
   if (failed_input) {
     // The failing iteration did not complete; x is the last finite iterate.
-    iters = itn - 1;
-  } else if (backed_up) {
-    iters = itn - 1;
+    iters = s.itn - 1;
+  } else if (s.backed_up) {
+    iters = s.itn - 1;
     if (qlp > 0) --qlp;
   }
   st.iterations = std::max(iters, 0);
   st.qlp_iterations = std::max(qlp, 0);
   st.minres_iterations = st.iterations - st.qlp_iterations;
-  st.rnorm = rnorm;
-  st.arnorm = arnorml;
-  st.anorm = anorm;
-  st.acond = acond;
-  st.xnorm = failed_input ? x.norm() : xnorm;
+  st.rnorm = s.rnorm;
+  st.arnorm = s.arnorml;
+  st.anorm = s.anorm;
+  st.acond = s.acond;
+  st.xnorm = failed_input ? x.norm() : s.xnorm;
 
   if (failed_input) {
-    const char* what = flag == QlpStop::preconditioner_indefinite
-                           ? "the preconditioner is not positive definite (r'M^-1 r < 0)"
-                       : flag == QlpStop::preconditioner_non_finite
-                           ? "preconditioner output is not finite"
-                           : "operator output is not finite";
-    std::snprintf(msg, sizeof msg, "%s at iteration %d", what, itn);
-    return finish(
-        flag == QlpStop::preconditioner_indefinite ? Status::breakdown : Status::non_finite, msg);
+    if (flag == QlpStop::preconditioner_indefinite) {
+      std::snprintf(msg, sizeof msg,
+                    "the preconditioner is not positive definite (r'M^-1 r < 0) at iteration %d",
+                    s.itn);
+      return solve.finish(Status::breakdown, msg);
+    }
+    const detail::KrylovStop stop = flag == QlpStop::preconditioner_non_finite
+                                        ? detail::KrylovStop::preconditioner_non_finite
+                                        : detail::KrylovStop::operator_non_finite;
+    return solve.finish(detail::status_of(stop), detail::message_of(stop, s.itn, msg));
   }
 
   double relres_true = -1, relares_true = -1;
   if (opt.verify_at_exit) {
     Vector& r = ws.y;
     Vector& ar = ws.r1;
-    op.apply(x, r);
-    ++napps;
-    const double* bp = b.data();
-    double* rp = r.data();
-    const double rr = detail::fused_sum(n, [&](Index i) {
-      const double t = bp[i] - rp[i] - d * xp[i];
-      rp[i] = t;
-      return t * t;
-    });
-    op.apply(r, ar);
-    ++napps;
+    const double rr = detail::exit_residual(op, b, x, d, r, solve);
+    solve.apply(op, r, ar);
+    const double* rp = r.data();
     const double* arp = ar.data();
     const double aa = detail::fused_sum(n, [&](Index i) {
       const double t = arp[i] + d * rp[i];
       return t * t;
     });
-    if (!std::isfinite(rr) || !std::isfinite(aa)) {
-      st.operator_applications = napps;
-      return finish(Status::non_finite, "operator output is not finite at the exit residual check");
-    }
+    if (!std::isfinite(rr) || !std::isfinite(aa))
+      return solve.finish(Status::non_finite, detail::kOperatorNotFiniteAtExit);
     st.true_residual_norm = std::sqrt(rr);
     st.arnorm = std::sqrt(aa);
     st.xnorm = x.norm();
-    relres_true = st.true_residual_norm / (anorm * st.xnorm + bnorm);
-    relares_true =
-        st.true_residual_norm > 0 && anorm > 0 ? st.arnorm / (anorm * st.true_residual_norm) : 0.0;
+    relres_true = st.true_residual_norm / (s.anorm * st.xnorm + bnorm);
+    relares_true = st.true_residual_norm > 0 && s.anorm > 0
+                       ? st.arnorm / (s.anorm * st.true_residual_norm)
+                       : 0.0;
   } else {
     st.xnorm = x.norm();
   }
 
-  Status status = Status::max_iterations;
-  const char* text = "";
-  switch (flag) {
-    case QlpStop::beta2_zero_eigenvector:
-      status = Status::eigenvector;
-      text = "beta2 = 0: b is an eigenvector of A + dI and x = b / alpha1";
-      break;
-    case QlpStop::ab_zero:
-      status = Status::least_squares_eps;
-      text = "(A + dI) b = 0: x = 0 is the minimum-length least-squares solution";
-      break;
-    case QlpStop::solved_rtol:
-      status = Status::solved_rtol;
-      text = "a solution to (A + dI) x = b found, given rtol";
-      break;
-    case QlpStop::solved_eps:
-      status = Status::solved_eps;
-      text = "a solution to (A + dI) x = b found, given eps";
-      break;
-    case QlpStop::ls_rtol:
-      status = Status::least_squares_rtol;
-      text = "minimum-length solution of the singular least-squares problem, given rtol";
-      break;
-    case QlpStop::ls_eps:
-      status = Status::least_squares_eps;
-      text = "minimum-length solution of the singular least-squares problem, given eps";
-      break;
-    case QlpStop::eigenvector:
-      status = Status::eigenvector;
-      text = "x has converged to an eigenvector of A + dI";
-      break;
-    case QlpStop::xnorm:
-      status = Status::xnorm_limit;
-      text = "the estimate of ||x|| reached maxxnorm";
-      break;
-    case QlpStop::acond:
-      status = Status::acond_limit;
-      text = "the condition estimate Acond reached acondlim";
-      break;
-    case QlpStop::maxit:
-      status = Status::max_iterations;
-      text = "the iteration limit was reached";
-      break;
-    case QlpStop::singular:
-      status = Status::singular;
-      text = "the system appears exactly singular (|gamma_k| <= eps ||A||)";
-      break;
-    case QlpStop::ls_stalled:
-      status = Status::singular;
-      text =
-          "singular LS problem: relAres stalled above rtol; x is min-length to attainable accuracy";
-      break;
-    case QlpStop::lanczos_end:
-      status = opt.verify_at_exit ? Status::breakdown : Status::least_squares_eps;
-      text =
-          opt.verify_at_exit
-              ? "the Lanczos process ended (beta_{k+1} <= eps ||A||) without an acceptable solution"
-              : "the Lanczos process ended (beta_{k+1} <= eps ||A||): x is the minimum-length "
-                "least-squares solution on an invariant Krylov subspace";
-      break;
-    case QlpStop::user:
-      status = Status::user_stopped;
-      text = "stopped by the callback";
-      break;
-    default: break;
-  }
-  const bool upgradable = flag == QlpStop::acond || flag == QlpStop::singular ||
-                          flag == QlpStop::ls_stalled || flag == QlpStop::maxit ||
-                          flag == QlpStop::lanczos_end;
-  if (opt.verify_at_exit && upgradable) {
+  auto [status, text] = detail::qlp_status(flag, opt.verify_at_exit);
+  if (opt.verify_at_exit && detail::upgradable(flag)) {
     if (relres_true <= rtol) {
       status = Status::solved_rtol;
       std::snprintf(msg, sizeof msg,
@@ -684,7 +730,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
       text = msg;
     }
   }
-  finish(status, text);
+  solve.finish(status, text);
 }
 
 /// MINRES-QLP with a caller-owned workspace (reused across solves).
