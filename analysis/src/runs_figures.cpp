@@ -21,14 +21,15 @@ std::vector<std::string> envs_of(const RunsAnalysis& analysis) {
   return envs;
 }
 
-// One colour per preset across every panel and figure.
+// One colour per group label (the preset, plus its settings when runs differ by more than seeds)
+// across every panel and figure.
 std::map<std::string, std::size_t> preset_colours(const RunsAnalysis& analysis) {
   std::map<std::string, std::size_t> colours;
   std::vector<std::string> presets;
   for (const auto& p : kPresetOrder) presets.push_back(p);
   for (const auto& g : analysis.groups) {
-    if (std::find(presets.begin(), presets.end(), g.preset) == presets.end()) {
-      presets.push_back(g.preset);
+    if (std::find(presets.begin(), presets.end(), g.label()) == presets.end()) {
+      presets.push_back(g.label());
     }
   }
   for (std::size_t i = 0; i < presets.size(); ++i) colours[presets[i]] = i;
@@ -105,12 +106,13 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
     const auto& group = analysis.groups[g];
     std::vector<std::vector<double>> members;
     for (std::size_t r = 0; r < runs.size(); ++r) {
-      if (runs[r].env == group.env && runs[r].preset == group.preset) {
+      if (runs[r].env == group.env && runs[r].preset == group.preset &&
+          analysis.runs[r].settings == group.settings) {
         members.push_back(averages[r]);
       }
     }
     const Curve c = group_curve(members);
-    curves += "# index " + std::to_string(g) + ": " + group.env + " " + group.preset + "\n";
+    curves += "# index " + std::to_string(g) + ": " + group.env + " " + group.label() + "\n";
     for (std::size_t i = 0; i < c.mean.size(); ++i) {
       curves += std::to_string(i + 1) + " " + format_plot_value(c.mean[i]) + " " +
                 format_plot_value(c.q1[i]) + " " + format_plot_value(c.q3[i]) + " " +
@@ -136,12 +138,12 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
     for (std::size_t g = 0; g < analysis.groups.size(); ++g) {
       const auto& group = analysis.groups[g];
       if (group.env != env) continue;
-      const std::size_t colour = colours.at(group.preset);
+      const std::size_t colour = colours.at(group.label());
       bands += "    'training_curves.dat' index " + std::to_string(g) +
                " using 1:3:4 with filledcurves lc rgb " + solid(colour) + " notitle, \\\n";
       lines += "    'training_curves.dat' index " + std::to_string(g) +
                " using 1:2 with lines lw 2 lc rgb " + solid(colour) + " title " +
-               gnuplot_string(group.preset + " (" + std::to_string(group.runs) + " runs)") +
+               gnuplot_string(group.label() + " (" + std::to_string(group.runs) + " runs)") +
                ", \\\n";
     }
     s += bands + lines;
@@ -177,11 +179,13 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
     std::vector<std::string> titled;
     for (std::size_t r = 0; r < runs.size(); ++r) {
       if (runs[r].env != env) continue;
-      const bool first = std::find(titled.begin(), titled.end(), runs[r].preset) == titled.end();
-      if (first) titled.push_back(runs[r].preset);
+      const std::string& settings = analysis.runs[r].settings;
+      const std::string label = settings.empty() ? runs[r].preset : runs[r].preset + " " + settings;
+      const bool first = std::find(titled.begin(), titled.end(), label) == titled.end();
+      if (first) titled.push_back(label);
       s += "    'training_runs.dat' index " + std::to_string(r) +
-           " using 1:3 with lines lw 1.5 lc rgb " + solid(colours.at(runs[r].preset)) + " " +
-           (first ? "title " + gnuplot_string(runs[r].preset) : std::string("notitle")) + ", \\\n";
+           " using 1:3 with lines lw 1.5 lc rgb " + solid(colours.at(label)) + " " +
+           (first ? "title " + gnuplot_string(label) : std::string("notitle")) + ", \\\n";
     }
     s.erase(s.size() - 4);
     s += "\n";
@@ -195,10 +199,12 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
                       "block per (env, preset) group (gnuplot: index N).\n";
   for (std::size_t g = 0; g < analysis.groups.size(); ++g) {
     const auto& group = analysis.groups[g];
-    boxes += "# index " + std::to_string(g) + ": " + group.env + " " + group.preset + "\n";
+    boxes += "# index " + std::to_string(g) + ": " + group.env + " " + group.label() + "\n";
     bool any = false;
     for (const auto& r : analysis.runs) {
-      if (r.env != group.env || r.preset != group.preset || !r.best_average) continue;
+      if (r.env != group.env || r.preset != group.preset || r.settings != group.settings ||
+          !r.best_average)
+        continue;
       boxes += group.preset + " " + format_plot_value(*r.best_average) + " " +
                quoted_data(r.label) + "\n";
       any = true;
@@ -231,7 +237,7 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
     }
     std::string tics;
     for (std::size_t k = 0; k < members.size(); ++k) {
-      tics += (k ? ", " : "") + gnuplot_string(analysis.groups[members[k]].preset) + " " +
+      tics += (k ? ", " : "") + gnuplot_string(analysis.groups[members[k]].label()) + " " +
               std::to_string(k + 1);
     }
     s += "  set xtics (" + tics + ")\n  set xrange [0.4:" + std::to_string(members.size()) +
@@ -239,7 +245,7 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
     std::string points;
     for (std::size_t k = 0; k < members.size(); ++k) {
       const auto g = members[k];
-      const std::size_t colour = colours.at(analysis.groups[g].preset);
+      const std::size_t colour = colours.at(analysis.groups[g].label());
       s += "    'best100_boxplot.dat' index " + std::to_string(g) + " using (" +
            std::to_string(k + 1) + "):2 with boxplot lc rgb " + solid(colour) + ", \\\n";
       points += "    'best100_boxplot.dat' index " + std::to_string(g) + " using (" +

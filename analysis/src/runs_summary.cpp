@@ -1,5 +1,9 @@
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
 
 #include "fisherkit/analysis/output.hpp"
 #include "fisherkit/analysis/runs.hpp"
@@ -25,12 +29,59 @@ std::string optional_number(const std::optional<double>& v) {
   return v ? format_double(*v) : std::string();
 }
 
+// A config value as a settings word: strings as they are, numbers shortest, lists as 64x64; never
+// a comma, a quote or a blank, so runs.csv and groups.csv stay plain CSV.
+std::string setting_text(const Json& v) {
+  std::string s;
+  if (v.is_string()) {
+    s = v.get<std::string>();
+  } else if (v.is_number_float()) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v.get<double>());
+    s.assign(buf, r.ptr);
+  } else if (v.is_array()) {
+    for (const auto& x : v) s += (s.empty() ? "" : "x") + setting_text(x);
+  } else {
+    s = v.dump();
+  }
+  for (char& c : s)
+    if (c == ',' || c == '"' || c == ' ' || c == '\n' || c == '\r') c = '_';
+  return s;
+}
+
+// Per run, the fields (other than seed) that differ between the runs of its (env, preset).
+std::vector<std::string> settings_of(const std::vector<RunData>& runs) {
+  std::map<std::pair<std::string, std::string>, std::vector<std::size_t>> by_pair;
+  for (std::size_t i = 0; i < runs.size(); ++i) by_pair[{runs[i].env, runs[i].preset}].push_back(i);
+  std::vector<std::string> out(runs.size());
+  for (const auto& [pair, members] : by_pair) {
+    std::set<std::string> keys;
+    for (const auto i : members)
+      if (runs[i].config.is_object())
+        for (const auto& [k, v] : runs[i].config.items()) keys.insert(k);
+    keys.erase("seed");
+    const auto value = [&](std::size_t i, const std::string& k) {
+      return runs[i].config.is_object() && runs[i].config.contains(k) ? runs[i].config[k] : Json();
+    };
+    for (const auto& k : keys) {
+      bool varies = false;
+      for (const auto i : members) varies = varies || value(i, k) != value(members.front(), k);
+      if (!varies) continue;
+      for (const auto i : members)
+        out[i] += (out[i].empty() ? "" : " ") + k + "=" + setting_text(value(i, k));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 RunsAnalysis analyze_runs(const std::vector<RunData>& runs, std::size_t window) {
   RunsAnalysis analysis;
+  const auto settings = settings_of(runs);
   for (const auto& run : runs) {
     RunResult r;
+    r.settings = settings[analysis.runs.size()];
     r.label = run.label();
     r.env = run.env;
     r.preset = run.preset;
@@ -65,25 +116,27 @@ RunsAnalysis analyze_runs(const std::vector<RunData>& runs, std::size_t window) 
     r.mean_solve_seconds = describe(run.solve_seconds).mean;
     analysis.runs.push_back(std::move(r));
   }
-  std::vector<std::pair<std::string, std::string>> keys;
+  std::vector<std::tuple<std::string, std::string, std::string>> keys;
   for (const auto& r : analysis.runs) {
-    if (std::find(keys.begin(), keys.end(), std::make_pair(r.env, r.preset)) == keys.end()) {
-      keys.emplace_back(r.env, r.preset);
-    }
+    const auto key = std::make_tuple(r.env, r.preset, r.settings);
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) keys.push_back(key);
   }
   std::sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
-    if (a.first != b.first) return a.first < b.first;
-    const auto ra = preset_rank(a.second);
-    const auto rb = preset_rank(b.second);
-    return ra != rb ? ra < rb : a.second < b.second;
+    if (std::get<0>(a) != std::get<0>(b)) return std::get<0>(a) < std::get<0>(b);
+    const auto ra = preset_rank(std::get<1>(a));
+    const auto rb = preset_rank(std::get<1>(b));
+    if (ra != rb) return ra < rb;
+    if (std::get<1>(a) != std::get<1>(b)) return std::get<1>(a) < std::get<1>(b);
+    return std::get<2>(a) < std::get<2>(b);
   });
-  for (const auto& [env, preset] : keys) {
+  for (const auto& [env, preset, setting] : keys) {
     GroupResult g;
     g.env = env;
     g.preset = preset;
+    g.settings = setting;
     std::vector<double> scores;
     for (const auto& r : analysis.runs) {
-      if (r.env != env || r.preset != preset) continue;
+      if (r.env != env || r.preset != preset || r.settings != setting) continue;
       ++g.runs;
       if (r.best_average) scores.push_back(*r.best_average);
     }
@@ -109,6 +162,7 @@ Json runs_summary_json(const RunsAnalysis& analysis, std::size_t window) {
     e["runs"] = g.runs;
     e["scored_runs"] = g.scored_runs;
     e["best_average"] = to_json(g.best_average);
+    e["settings"] = g.settings;
     groups.push_back(std::move(e));
   }
   j["groups"] = std::move(groups);
@@ -128,6 +182,7 @@ Json runs_summary_json(const RunsAnalysis& analysis, std::size_t window) {
     e["reported_agrees"] = r.reported_agrees;
     e["mean_solve_seconds"] = number_or_null(r.mean_solve_seconds);
     e["wall_seconds"] = r.wall_seconds ? Json(*r.wall_seconds) : Json(nullptr);
+    e["settings"] = r.settings;
     runs.push_back(std::move(e));
   }
   j["runs"] = std::move(runs);
@@ -137,43 +192,49 @@ Json runs_summary_json(const RunsAnalysis& analysis, std::size_t window) {
 std::string runs_csv(const RunsAnalysis& analysis) {
   std::string out =
       "label,env,preset,seed,episodes,total_steps,best_average,reported_best_average,"
-      "reported_compared,reported_agrees,mean_solve_seconds,wall_seconds\n";
+      "reported_compared,reported_agrees,mean_solve_seconds,wall_seconds,settings\n";
   for (const auto& r : analysis.runs) {
     out += r.label + "," + r.env + "," + r.preset + "," + seed_text(r.seed) + "," +
            std::to_string(r.episodes) + "," + format_double(r.total_steps) + "," +
            optional_number(r.best_average) + "," + optional_number(r.reported_best_average) + "," +
            (r.reported_compared ? "true" : "false") + "," + (r.reported_agrees ? "true" : "false") +
            "," + (std::isfinite(r.mean_solve_seconds) ? format_double(r.mean_solve_seconds) : "") +
-           "," + optional_number(r.wall_seconds) + "\n";
+           "," + optional_number(r.wall_seconds) + "," + r.settings + "\n";
   }
   return out;
 }
 
 std::string groups_csv(const RunsAnalysis& analysis) {
-  std::string out = "env,preset,runs,scored_runs,mean,median,q1,q3,iqr,min,max\n";
+  std::string out = "env,preset,runs,scored_runs,mean,median,q1,q3,iqr,min,max,settings\n";
   for (const auto& g : analysis.groups) {
     const auto& s = g.best_average;
     const auto v = [](double x) { return std::isfinite(x) ? format_double(x) : std::string(); };
     out += g.env + "," + g.preset + "," + std::to_string(g.runs) + "," +
            std::to_string(g.scored_runs) + "," + v(s.mean) + "," + v(s.median) + "," + v(s.q1) +
-           "," + v(s.q3) + "," + v(s.iqr()) + "," + v(s.min) + "," + v(s.max) + "\n";
+           "," + v(s.q3) + "," + v(s.iqr()) + "," + v(s.min) + "," + v(s.max) + "," + g.settings +
+           "\n";
   }
   return out;
 }
 
 std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window) {
   const std::string w = std::to_string(window);
+  // A Settings column only when some group has settings (runs that differ by more than seeds).
+  const bool with_settings = std::any_of(analysis.groups.begin(), analysis.groups.end(),
+                                         [](const GroupResult& g) { return !g.settings.empty(); });
   std::string md = "## Best " + w + "-episode averages\n\n";
-  md += "| Env | Preset | runs | mean | median | IQR [Q1, Q3] | min | max |\n";
-  md += "|---|---|---|---|---|---|---|---|\n";
+  md += std::string("| Env | Preset | ") + (with_settings ? "Settings | " : "") +
+        "runs | mean | median | IQR [Q1, Q3] | min | max |\n";
+  md += std::string("|---|---|") + (with_settings ? "---|" : "") + "---|---|---|---|---|---|\n";
   for (const auto& g : analysis.groups) {
     const auto& s = g.best_average;
     std::string runs = std::to_string(g.scored_runs);
     if (g.scored_runs != g.runs) runs += " of " + std::to_string(g.runs);
-    md += "| " + g.env + " | " + g.preset + " | " + runs + " | " + format_short(s.mean) + " | " +
-          format_short(s.median) + " | " + format_short(s.iqr()) + " [" + format_short(s.q1) +
-          ", " + format_short(s.q3) + "] | " + format_short(s.min) + " | " + format_short(s.max) +
-          " |\n";
+    md += "| " + g.env + " | " + g.preset + " | " +
+          (with_settings ? (g.settings.empty() ? "–" : g.settings) + " | " : "") + runs + " | " +
+          format_short(s.mean) + " | " + format_short(s.median) + " | " + format_short(s.iqr()) +
+          " [" + format_short(s.q1) + ", " + format_short(s.q3) + "] | " + format_short(s.min) +
+          " | " + format_short(s.max) + " |\n";
   }
   md += "\n| Run | Env | Preset | seed | episodes | steps | best " + w +
         " | summary.json | wall time (s) |\n|---|---|---|---|---|---|---|---|---|\n";

@@ -1,6 +1,7 @@
 // analyze: redraws the summaries and figures of fisherkit runs from the files they wrote.
 //   analyze inversion DIR [--out DIR]        a bench_inversion folder
-//   analyze runs RUN_DIR... --out DIR        `ngdqn train` run folders
+//   analyze runs RUN_DIR... --out DIR        `ngdqn train` run folders, or folders holding them
+//                                            (a sweep folder: every run under it)
 // Exit status: 0 done, 2 bad input (usage, missing or malformed files), 3 gnuplot missing or
 // failed (the tables are written by then), 1 anything else (e.g. an output folder not writable).
 #include <CLI/CLI.hpp>
@@ -45,7 +46,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> run_dirs;
   std::string runs_out;
   bool runs_no_figures = false;
-  runs->add_option("RUN_DIR", run_dirs, "one or more run folders")->required();
+  runs->add_option("RUN_DIR", run_dirs,
+                   "one or more run folders, or folders holding run folders (a sweep folder)")
+      ->required();
   runs->add_option("--out", runs_out, "output folder")->required();
   runs->add_flag("--no-figures", runs_no_figures, "tables only; gnuplot not needed");
   runs->add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
@@ -80,7 +83,7 @@ int main(int argc, char** argv) {
       options.figures = !runs_no_figures;
       options.gnuplot.executable = gnuplot;
       options.window = window;
-      std::vector<std::filesystem::path> folders(run_dirs.begin(), run_dirs.end());
+      const auto folders = fa::expand_run_folders({run_dirs.begin(), run_dirs.end()});
       const auto report = fa::summarize_runs(folders, options);
       for (const auto& r : report.analysis.runs) {
         if (!r.reported_agrees) {

@@ -36,6 +36,17 @@ struct RunData {
   std::string label() const;
 };
 
+/// The run folders under `root`: `root` itself when it holds a config.json, else every folder
+/// below it that holds config.json and an episodes.csv with at least one episode (a sweep folder:
+/// DIR/runs/NAME; runs that have not finished an episode are left out), without descending into
+/// run folders or hidden folders, in natural order (seed-2 before seed-10).
+std::vector<std::filesystem::path> find_run_folders(const std::filesystem::path& root);
+
+/// Each argument as a run folder when it holds a config.json, else the run folders under it
+/// (find_run_folders), in order. InputError naming a folder that holds neither.
+std::vector<std::filesystem::path> expand_run_folders(
+    const std::vector<std::filesystem::path>& arguments);
+
 /// Reads one run folder. InputError naming the file (and line/column) if config.json or
 /// episodes.csv is missing or malformed, config.json lacks "preset", "env" or "seed", or a
 /// return is not finite. summary.json is optional.
@@ -61,6 +72,11 @@ struct RunResult {
   /// The run's wall time: episodes.csv's last wall_seconds (cumulative since the run started),
   /// else summary.json's wall_seconds, else empty.
   std::optional<double> wall_seconds;
+  /// The config.json fields other than seed whose values differ between the runs of this
+  /// (env, preset), with this run's values: `key=value` joined by spaces, keys in alphabetical
+  /// order, numbers shortest, lists as 64x64. Empty when only seeds differ. Runs are grouped by
+  /// (env, preset, settings).
+  std::string settings;
 };
 
 struct GroupResult {
@@ -69,20 +85,25 @@ struct GroupResult {
   std::size_t runs = 0;         ///< runs in the group
   std::size_t scored_runs = 0;  ///< runs with at least `window` episodes
   Summary best_average;         ///< over the scored runs (mean, median, q1, q3, ...)
+  std::string settings;         ///< what sets this group apart within its (env, preset), or ""
+  /// The preset, then the settings if any: the group's name in figures.
+  std::string label() const { return settings.empty() ? preset : preset + " " + settings; }
 };
 
 struct RunsAnalysis {
-  std::vector<RunResult> runs;      ///< in input order
-  std::vector<GroupResult> groups;  ///< by env (alphabetical), then preset (kPresetOrder)
+  std::vector<RunResult> runs;  ///< in input order
+  /// by env (alphabetical), then preset (kPresetOrder), then settings
+  std::vector<GroupResult> groups;
 };
 
 RunsAnalysis analyze_runs(const std::vector<RunData>& runs, std::size_t window = 100);
 
 nlohmann::ordered_json runs_summary_json(const RunsAnalysis& analysis, std::size_t window = 100);
 /// runs.csv: label,env,preset,seed,episodes,total_steps,best_average,reported_best_average,
-/// reported_compared,reported_agrees,mean_solve_seconds,wall_seconds (empty field: no value)
+/// reported_compared,reported_agrees,mean_solve_seconds,wall_seconds,settings (empty field: no
+/// value)
 std::string runs_csv(const RunsAnalysis& analysis);
-/// groups.csv: env,preset,runs,scored_runs,mean,median,q1,q3,iqr,min,max
+/// groups.csv: env,preset,runs,scored_runs,mean,median,q1,q3,iqr,min,max,settings
 std::string groups_csv(const RunsAnalysis& analysis);
 std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window = 100);
 
