@@ -32,8 +32,8 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CHOLMOD REQUIRED)
 
-# Dependencies flow one way: solvers <- fisher <- agent (with envs) <- bench, analysis.
-foreach(dir solvers fisher envs agent bench analysis)
+# Dependencies flow one way: solvers <- fisher <- agent (with envs) <- bench, analysis <- sweep.
+foreach(dir solvers fisher envs agent bench analysis sweep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
