@@ -17,6 +17,7 @@ packages=(
   nlohmann-json3-dev     # JSON summaries and configs
   gnuplot-nox            # figures (PNG, SVG)
   python3 python3-numpy python3-h5py python3-pandas  # tests that read our files as a Python user does
+  slurmctld slurmd slurm-client munge  # sweep's Slurm backend and its tests (scripts/slurm-local.sh)
 )
 
 missing=()
