@@ -47,7 +47,7 @@ struct RunOptions {
   std::int64_t checkpoint_every = 0;
 
   static constexpr auto fields() {
-    using solvers::at_least, solvers::field;
+    using fisherkit::solvers::at_least, fisherkit::solvers::field;
     return std::tuple{
         field("log_fisher", &RunOptions::log_fisher, "HDF5 file of Fisher snapshots (\"\": none)"),
         field("log_every", &RunOptions::log_every, at_least(1), "log every K-th update"),
@@ -60,21 +60,22 @@ struct RunOptions {
 
 nlohmann::json to_json(const RunOptions& r) {
   nlohmann::json j = nlohmann::json::object();
-  solvers::fields_to_json(r, j);
+  fisherkit::solvers::fields_to_json(r, j);
   return j;
 }
 
 RunOptions run_options_from(const nlohmann::json& j) {
   if (!j.is_object()) throw BadInput("run.json must hold a JSON object");
   for (const auto& [key, value] : j.items())
-    if (!solvers::has_field<RunOptions>(key)) throw BadInput("run.json: unknown key '" + key + "'");
+    if (!fisherkit::solvers::has_field<RunOptions>(key))
+      throw BadInput("run.json: unknown key '" + key + "'");
   RunOptions r;
   try {
-    solvers::fields_from_json(j, r);
+    fisherkit::solvers::fields_from_json(j, r);
   } catch (const std::invalid_argument& e) {
     throw BadInput(std::string("run.json: ") + e.what());
   }
-  const auto errors = solvers::range_errors(r);
+  const auto errors = fisherkit::solvers::range_errors(r);
   if (!errors.empty()) throw BadInput("run.json: " + errors.front());
   return r;
 }
