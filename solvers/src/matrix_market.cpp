@@ -1,12 +1,18 @@
 #include "fisherkit/solvers/matrix_market.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -95,7 +101,37 @@ long parse_index(const std::string& token, LineReader& reader, const char* what)
 
 }  // namespace
 
-Eigen::MatrixXd read_matrix_market(const std::string& path) {
+namespace {
+
+// The file's size in bytes, or nullopt when it is not a regular file (a pipe, a device), whose
+// size says nothing.
+std::optional<std::uintmax_t> regular_file_size(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return std::nullopt;
+  return size;
+}
+
+std::size_t default_max_dense_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page_size = ::sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page_size <= 0) return std::size_t{1} << 32;
+  return static_cast<std::size_t>(pages) / 2 * static_cast<std::size_t>(page_size);
+}
+
+// Smallest bytes an entry takes: "0\n" in an array file, "1 1 0\n" in a coordinate file. The last
+// entry may lack its newline.
+constexpr std::uintmax_t kMinArrayEntryBytes = 2;
+constexpr std::uintmax_t kMinCoordinateEntryBytes = 6;
+
+std::string gib(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  return text;
+}
+
+Eigen::MatrixXd read(const std::string& path, const MatrixMarketLimits& limits, bool one_column) {
   LineReader reader(path);
   std::string line;
   if (!reader.raw_line(line)) reader.fail_at(1, "empty file (expected a %%MatrixMarket header)");
@@ -126,6 +162,53 @@ Eigen::MatrixXd read_matrix_market(const std::string& path) {
   const long rows = parse_index(size[0], reader, "row count");
   const long cols = parse_index(size[1], reader, "column count");
   if (symmetric && rows != cols) reader.fail("a symmetric matrix must be square");
+  if (one_column && cols != 1) {
+    reader.fail("expected an n x 1 matrix, the size line announces " + std::to_string(rows) +
+                " x " + std::to_string(cols));
+  }
+  const std::string announced = std::to_string(rows) + " x " + std::to_string(cols);
+  // rows and cols are at most LONG_MAX, so their product fits in 128 bits.
+  __extension__ typedef unsigned __int128 u128;
+  const u128 cells = static_cast<u128>(rows) * static_cast<u128>(cols);
+  // Entries the matrix has (a symmetric file stores the lower triangle).
+  const u128 stored =
+      symmetric ? static_cast<u128>(rows) * (static_cast<u128>(rows) + 1) / 2 : cells;
+  const std::optional<std::uintmax_t> file_bytes = regular_file_size(path);
+  const auto more_than_file_holds = [&](u128 entries, std::uintmax_t min_bytes) {
+    return file_bytes && entries > 0 && entries * min_bytes - 1 > static_cast<u128>(*file_bytes);
+  };
+  long nnz = 0;
+  if (coordinate) {
+    nnz = parse_index(size[2], reader, "entry count");
+    if (static_cast<u128>(nnz) > stored) {
+      reader.fail("the size line announces " + std::to_string(nnz) + " entries, more than a " +
+                  announced + (symmetric ? " symmetric" : "") + " matrix has");
+    }
+    if (more_than_file_holds(static_cast<u128>(nnz), kMinCoordinateEntryBytes)) {
+      reader.fail("the size line announces " + std::to_string(nnz) +
+                  " entries, more than the file's " + std::to_string(*file_bytes) +
+                  " bytes can hold (at least " + std::to_string(kMinCoordinateEntryBytes) +
+                  " bytes an entry)");
+    }
+  } else if (more_than_file_holds(stored, kMinArrayEntryBytes)) {
+    reader.fail("the size line announces a " + announced + " array (" +
+                (stored > static_cast<u128>(std::numeric_limits<std::uint64_t>::max())
+                     ? std::string("more than 2^64")
+                     : std::to_string(static_cast<std::uint64_t>(stored))) +
+                " entries), more than the file's " + std::to_string(*file_bytes) +
+                " bytes can hold (at least " + std::to_string(kMinArrayEntryBytes) +
+                " bytes an entry)");
+  }
+  const std::size_t max_bytes =
+      limits.max_dense_bytes > 0 ? limits.max_dense_bytes : default_max_dense_bytes();
+  // The dense matrix, and for a coordinate file one bit a cell to find duplicates.
+  const double dense_bytes =
+      static_cast<double>(cells) * (sizeof(double) + (coordinate ? 0.125 : 0));
+  if (dense_bytes > static_cast<double>(max_bytes)) {
+    reader.fail("a " + announced + " matrix needs " + gib(dense_bytes) +
+                " as a dense matrix, more than the " + gib(static_cast<double>(max_bytes)) +
+                " this reader may use");
+  }
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, cols);
 
   if (!coordinate) {
@@ -141,8 +224,7 @@ Eigen::MatrixXd read_matrix_market(const std::string& path) {
       }
     }
   } else {
-    const long nnz = parse_index(size[2], reader, "entry count");
-    std::vector<bool> seen(static_cast<std::size_t>(rows * cols), false);
+    std::vector<bool> seen(static_cast<std::size_t>(cells), false);
     for (long k = 0; k < nnz; ++k) {
       if (!reader.data_line(line)) {
         reader.fail("file ends early: " + std::to_string(k) + " of " + std::to_string(nnz) +
@@ -172,13 +254,15 @@ Eigen::MatrixXd read_matrix_market(const std::string& path) {
   return a;
 }
 
-Eigen::VectorXd read_matrix_market_vector(const std::string& path) {
-  Eigen::MatrixXd a = read_matrix_market(path);
-  if (a.cols() != 1) {
-    throw std::runtime_error(path + ": expected an n x 1 matrix, found " +
-                             std::to_string(a.rows()) + " x " + std::to_string(a.cols()));
-  }
-  return a.col(0);
+}  // namespace
+
+Eigen::MatrixXd read_matrix_market(const std::string& path, const MatrixMarketLimits& limits) {
+  return read(path, limits, false);
+}
+
+Eigen::VectorXd read_matrix_market_vector(const std::string& path,
+                                          const MatrixMarketLimits& limits) {
+  return read(path, limits, true).col(0);
 }
 
 namespace {

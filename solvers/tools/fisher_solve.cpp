@@ -27,6 +27,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -216,6 +217,10 @@ int main(int argc, char** argv) {
     return bad_input(e.what());
   } catch (const std::runtime_error& e) {
     return bad_input(e.what());
+  } catch (const std::bad_alloc&) {
+    // The readers refuse what a file cannot hold; a system that fits its files but not memory.
+    return bad_input("not enough memory for the system of " +
+                     (args.matrix.empty() ? args.factor : args.matrix));
   }
 
   const int code = exit_code(result.status);
@@ -229,7 +234,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (!args.summary.empty()) {
+  // Bad input (NaN or Inf in A or b) leaves an existing summary as it was, like x.
+  if (!args.summary.empty() && code != 2) {
     const double bnorm = b.norm();
     auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
     nlohmann::json j = {

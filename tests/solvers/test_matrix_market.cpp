@@ -187,6 +187,49 @@ TEST_F(MatrixMarketTest, CorruptFilesAreErrorsNamingFileAndLine) {
               HasSubstr("1 of 3 entries read"));
 }
 
+// A header is checked against what the file can hold before anything is allocated (issue 10:
+// these headers made fisher_solve abort with std::bad_alloc).
+TEST_F(MatrixMarketTest, AHeaderAnnouncingMoreThanTheFileHoldsIsRefusedBeforeAllocating) {
+  EXPECT_THAT(error_of("%%MatrixMarket matrix array real general\n99999999999 1\n1\n"),
+              HasSubstr("bad.mtx:2: the size line announces a 99999999999 x 1 array (99999999999 "
+                        "entries), more than the file's"));
+  EXPECT_THAT(error_of("%%MatrixMarket matrix array real general\n4000000 4000000\n"),
+              HasSubstr("bad.mtx:2: the size line announces a 4000000 x 4000000 array"));
+  EXPECT_THAT(error_of("%%MatrixMarket matrix array real symmetric\n"
+                       "9223372036854775807 9223372036854775807\n"),
+              HasSubstr("more than 2^64"));
+  EXPECT_THAT(error_of("%%MatrixMarket matrix coordinate real general\n10 10 50\n1 1 1\n"),
+              HasSubstr("bad.mtx:2: the size line announces 50 entries, more than the file's"));
+  EXPECT_THAT(error_of("%%MatrixMarket matrix coordinate real symmetric\n2 2 4\n"
+                       "1 1 1\n2 1 1\n2 2 1\n1 2 1\n"),
+              HasSubstr("announces 4 entries, more than a 2 x 2 symmetric matrix has"));
+  // A few bytes can announce a coordinate matrix of any size: the dense result has a cap.
+  EXPECT_THAT(error_of("%%MatrixMarket matrix coordinate real general\n"
+                       "9223372036854775807 9223372036854775807 1\n1 1 1\n"),
+              HasSubstr("bad.mtx:2: a 9223372036854775807 x 9223372036854775807 matrix needs"));
+  const std::string small = file("a.mtx",
+                                 "%%MatrixMarket matrix coordinate real general\n"
+                                 "1000 1000 1\n1 1 1\n");
+  EXPECT_EQ(read_matrix_market(small).rows(), 1000);
+  EXPECT_THAT([&] { read_matrix_market(small, MatrixMarketLimits{1 << 20}); },
+              ::testing::ThrowsMessage<std::runtime_error>(
+                  HasSubstr("more than the 0.000977 GiB this reader may use")));
+  // Exactly as many bytes as the entries need is enough.
+  EXPECT_EQ(
+      read_matrix_market(file("b.mtx", "%%MatrixMarket matrix array real general\n3 1\n0\n0\n0"))
+          .rows(),
+      3);
+}
+
+TEST_F(MatrixMarketTest, AVectorFileAnnouncingSeveralColumnsIsRefusedAtItsSizeLine) {
+  const std::string p =
+      file("b.mtx", "%%MatrixMarket matrix array real general\n4000000 4000000\n");
+  EXPECT_THAT([&] { read_matrix_market_vector(p); },
+              ::testing::ThrowsMessage<std::runtime_error>(
+                  HasSubstr("b.mtx:2: expected an n x 1 matrix, the size line announces 4000000 x "
+                            "4000000")));
+}
+
 TEST_F(MatrixMarketTest, WritingToAnUnwritablePathIsAnError) {
   const std::string p = path("no_such_dir/x.mtx");
   EXPECT_THROW(write_matrix_market_vector(p, Eigen::VectorXd::Ones(2)), std::runtime_error);
