@@ -233,6 +233,7 @@ void FisherLogWriter::append(const Snapshot& s) {
 struct FisherLogReader::Impl {
   Handle file;
   Handle snapshots;
+  std::uintmax_t file_bytes = 0;  ///< bounds every read's allocation (Context::check_fits)
 };
 
 namespace {
@@ -247,13 +248,14 @@ std::unique_ptr<FisherLogReader::Impl> open_log(const std::string& path) {
   if (is_hdf5 < 0) c.fail_hdf5("cannot read the file");
   if (is_hdf5 == 0) c.fail("not an HDF5 file (no HDF5 signature)");
   auto impl = std::make_unique<FisherLogReader::Impl>();
+  impl->file_bytes = static_cast<std::uintmax_t>(st.st_size);
   impl->file = c.check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
                        "cannot open the HDF5 file (truncated or corrupt?)");
   return impl;
 }
 
-FisherLogHeader read_header(const std::string& path, hid_t root) {
-  const Context c{path, "header"};
+FisherLogHeader read_header(const std::string& path, hid_t root, std::uintmax_t file_bytes) {
+  const Context c{path, "header", file_bytes};
   FisherLogHeader h;
   if (!detail::has_attribute(c, root, "format_version"))
     c.fail("missing attribute 'format_version' (not a Fisher log?)");
@@ -290,9 +292,9 @@ bool snapshot_complete(const Context& c, hid_t snapshots, const std::string& nam
 FisherLogReader::FisherLogReader(const std::string& path)
     : path_(path),
       impl_(open_log(path)),
-      header_(read_header(path, impl_->file.get())),
+      header_(read_header(path, impl_->file.get(), impl_->file_bytes)),
       net_(network_of(header_, path)) {
-  const Context c{path, "/snapshots"};
+  const Context c{path, "/snapshots", impl_->file_bytes};
   if (!detail::has_link(c, impl_->file.get(), "snapshots")) c.fail("missing group");
   impl_->snapshots = c.check(H5Gopen2(impl_->file.get(), "snapshots", H5P_DEFAULT), H5Gclose,
                              "cannot open the group");
@@ -315,7 +317,7 @@ Snapshot FisherLogReader::read(std::int64_t i) const {
                             std::to_string(count_) + ")");
   detail::silence_hdf5();
   const std::string name = std::to_string(i);
-  const Context c{path_, "snapshot " + name};
+  const Context c{path_, "snapshot " + name, impl_->file_bytes};
   const Handle g = c.check(H5Gopen2(impl_->snapshots.get(), name.c_str(), H5P_DEFAULT), H5Gclose,
                            "cannot open the group");
   const hid_t gid = g.get();
@@ -329,6 +331,10 @@ Snapshot FisherLogReader::read(std::int64_t i) const {
   if (sd[0] > static_cast<hsize_t>(std::numeric_limits<int>::max()))
     c.fail("dataset 'states' is implausibly large");
   const auto n = static_cast<Eigen::Index>(sd[0]);
+  // What the header and the shapes announce must fit in the file before anything is allocated.
+  c.check_fits("the network's parameter vector (dataset 'theta')", static_cast<std::uintmax_t>(p),
+               sizeof(double));
+  c.check_fits("dataset 'states'", static_cast<std::uintmax_t>(n) * sd[1], sizeof(double));
   s.theta.resize(p);
   detail::read_dataset(c, gid, "theta", s.theta.data(), static_cast<std::size_t>(p));
   RowMatrix states(n, net_.inputs());
@@ -349,7 +355,7 @@ Snapshot FisherLogReader::read(std::int64_t i) const {
     r.x.resize(p);
     detail::read_dataset(c, gid, "x", r.x.data(), static_cast<std::size_t>(p));
     const Handle x = c.check(H5Dopen2(gid, "x", H5P_DEFAULT), H5Dclose, "cannot open 'x'");
-    const Context xc{path_, "snapshot " + name + ", x"};
+    const Context xc{path_, "snapshot " + name + ", x", impl_->file_bytes};
     const hid_t xid = x.get();
     r.solver = detail::read_string_attribute(xc, xid, "solver");
     try {
@@ -377,6 +383,12 @@ Snapshot FisherLogReader::read(std::int64_t i) const {
   s.learning_rate = detail::read_double_attribute(c, gid, "learning_rate");
   s.update = detail::read_int_attribute(c, gid, "update");
   s.episode = detail::read_int_attribute(c, gid, "episode");
+  // Counters of a run: never negative, and far from the int64 range (callers add to them).
+  constexpr std::int64_t kMaxCounter = std::int64_t{1} << 62;
+  if (s.update < 0 || s.update > kMaxCounter)
+    c.fail("attribute 'update' is " + std::to_string(s.update) + ", not a run's update counter");
+  if (s.episode < 0 || s.episode > kMaxCounter)
+    c.fail("attribute 'episode' is " + std::to_string(s.episode) + ", not a run's episode counter");
   return s;
 }
 

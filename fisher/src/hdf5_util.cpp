@@ -31,6 +31,15 @@ void Context::fail(const std::string& what) const {
   throw FisherLogError(msg + ": " + what);
 }
 
+void Context::check_fits(const std::string& what, std::uintmax_t elements,
+                         std::size_t element_size) const {
+  if (file_bytes == 0 || element_size == 0) return;
+  if (elements > file_bytes / element_size)
+    fail(what + " announces " + std::to_string(elements) + " elements of " +
+         std::to_string(element_size) + " bytes, more than the file's " +
+         std::to_string(file_bytes) + " bytes can hold");
+}
+
 void Context::fail_hdf5(const std::string& what) const {
   const std::string reason = hdf5_reason();
   fail(reason.empty() ? what : what + " (HDF5: " + reason + ")");
@@ -121,6 +130,7 @@ void read_data(const Context& c, hid_t loc, const std::string& name, hid_t mem_t
   if (static_cast<std::size_t>(points) != count)
     c.fail("dataset '" + name + "' has " + std::to_string(points) + " elements, expected " +
            std::to_string(count));
+  c.check_fits("dataset '" + name + "'", count, H5Tget_size(mem_type));
   c.check(H5Dread(d.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
           "cannot read dataset '" + name + "' (truncated or corrupt file?)");
 }
@@ -198,6 +208,7 @@ std::vector<int> read_int_array_attribute(const Context& c, hid_t loc, const std
   if (attr_class(c, a.get(), name) != H5T_INTEGER)
     c.fail("attribute '" + name + "' is not an integer array");
   const hssize_t count = attr_elements(c, a.get(), name, 1);
+  c.check_fits("attribute '" + name + "'", static_cast<std::uintmax_t>(count), sizeof(int));
   std::vector<int> values(static_cast<std::size_t>(count));
   if (count > 0)
     c.check(H5Aread(a.get(), H5T_NATIVE_INT, values.data()),
@@ -228,6 +239,7 @@ std::string read_string_attribute(const Context& c, hid_t loc, const std::string
   }
   const std::size_t size = H5Tget_size(type.get());
   if (size == 0) c.fail_hdf5("cannot read the type of attribute '" + name + "'");
+  c.check_fits("attribute '" + name + "'", size, 1);
   std::vector<char> buf(size + 1, '\0');
   c.check(H5Aread(a.get(), type.get(), buf.data()), "cannot read attribute '" + name + "'");
   return std::string(buf.data(), strnlen(buf.data(), size));

@@ -55,6 +55,12 @@ class Handle {
 struct Context {
   std::string file;
   std::string where;
+  /// The file's size in bytes: what a dataset or attribute read from it can hold at most, checked
+  /// before anything is allocated for it (0: not checked, e.g. while writing).
+  std::uintmax_t file_bytes = 0;
+  /// Fails unless `elements` values of `element_size` bytes fit in file_bytes ("<what> announces
+  /// N elements, more than the file's B bytes can hold").
+  void check_fits(const std::string& what, std::uintmax_t elements, std::size_t element_size) const;
   [[noreturn]] void fail(const std::string& what) const;
   [[noreturn]] void fail_hdf5(const std::string& what) const;
   void check(herr_t status, const std::string& what) const {

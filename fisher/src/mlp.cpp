@@ -3,6 +3,7 @@
 #include "gemm.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -57,6 +58,8 @@ Activation activation_from_string(std::string_view name) {
 }
 
 Mlp::Mlp(MlpSpec spec) : spec_(std::move(spec)) {
+  if (spec_.layers.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw std::invalid_argument("Mlp: too many layers");
   if (spec_.layers.size() < 2)
     throw std::invalid_argument("Mlp: need at least two layer sizes (inputs and outputs), got " +
                                 std::to_string(spec_.layers.size()));
@@ -70,7 +73,11 @@ Mlp::Mlp(MlpSpec spec) : spec_(std::move(spec)) {
   Eigen::Index off = 0;
   for (int l = 0; l < num_layers(); ++l) {
     offsets_[l] = off;
-    off += Eigen::Index(fan_out(l)) * (fan_in(l) + 1);
+    // At most 2^31 · (2^31 + 1) each; the sum is checked.
+    const Eigen::Index block = Eigen::Index(fan_out(l)) * (Eigen::Index(fan_in(l)) + 1);
+    if (off > std::numeric_limits<Eigen::Index>::max() - block)
+      throw std::invalid_argument("Mlp: the layer sizes give more parameters than an index holds");
+    off += block;
   }
   num_params_ = off;
 }
