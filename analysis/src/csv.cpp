@@ -33,6 +33,41 @@ std::vector<std::string> split(const std::string& line) {
   }
 }
 
+// True when `s` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing above
+// U+10FFFF): text that goes into summary.json must be, or the JSON writer throws.
+bool valid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t follow = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the range of the first continuation byte
+    if (c >= 0xC2 && c <= 0xDF) {
+      follow = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      follow = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      follow = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return false;
+    }
+    if (s.size() - i <= follow) return false;
+    for (std::size_t k = 1; k <= follow; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return false;
+    }
+    i += follow + 1;
+  }
+  return true;
+}
+
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ",") + n;
@@ -57,6 +92,10 @@ CsvTable CsvTable::read(const std::filesystem::path& file,
   while (std::getline(in, line)) {
     ++line_number;
     if (trim(line).empty()) continue;
+    if (!valid_utf8(line)) {
+      throw InputError(file.string() + ":" + std::to_string(line_number) +
+                       ": not UTF-8 text (a byte sequence no UTF-8 text holds)");
+    }
     if (line.find('"') != std::string::npos) {
       throw InputError(file.string() + ":" + std::to_string(line_number) +
                        ": quoted fields are not supported");

@@ -107,7 +107,7 @@ InversionData read_inversion(const std::filesystem::path& folder) {
     if (!in) throw InputError(run_json.string() + ": cannot be opened for reading");
     try {
       data.run = nlohmann::ordered_json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range: 1e999
       throw InputError(run_json.string() + ": not valid JSON: " + e.what());
     }
   }

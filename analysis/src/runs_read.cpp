@@ -14,7 +14,7 @@ nlohmann::ordered_json read_json(const std::filesystem::path& file) {
   if (!in) throw InputError(file.string() + ": cannot be opened for reading");
   try {
     return nlohmann::ordered_json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range: 1e999
     throw InputError(file.string() + ": not valid JSON: " + e.what());
   }
 }

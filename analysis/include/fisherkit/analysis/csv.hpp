@@ -14,7 +14,8 @@ namespace fisherkit::analysis {
 class CsvTable {
  public:
   /// Reads `file`. Blank lines are skipped; surrounding spaces and a trailing '\r' are trimmed.
-  /// Throws InputError if the file is missing or unreadable, empty (no header), has a duplicate or
+  /// Throws InputError if the file is missing or unreadable, empty (no header), holds a line that
+  /// is not UTF-8 (its text goes into JSON summaries), has a duplicate or
   /// empty column name, a row whose field count differs from the header's, any of
   /// `required_columns` missing from the header, or no data rows at all.
   static CsvTable read(const std::filesystem::path& file,
