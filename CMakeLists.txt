@@ -16,6 +16,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 option(FISHERKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FISHERKIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FISHERKIT_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(FISHERKIT_FUZZ "Build the libFuzzer targets of fuzz/ (clang; ASan and UBSan everywhere)" OFF)
 set(FISHERKIT_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with the golden reference data (tests read it in place)")
 
@@ -23,6 +24,16 @@ set(FISHERKIT_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FISHERKIT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(FISHERKIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FISHERKIT_FUZZ needs clang (e.g. CXX=clang++-14 CC=clang-14)")
+  endif()
+  # Every library is instrumented for coverage; only the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -42,6 +53,12 @@ endforeach()
 if(FISHERKIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The fuzz targets (FISHERKIT_FUZZ) and, in every build with tests, the replay of their
+# regression inputs.
+if(FISHERKIT_FUZZ OR FISHERKIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
 
 # The installed CMake package: find_package(fisherkit) gives fisherkit::solvers.
