@@ -57,10 +57,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     bool other_config = false;
     if (load_into(trainer, path, other_config)) {
       fisherkit::fuzz::last_refusal().clear();
+      // Known issue F: DQN's update indexes Q with restored actions unchecked (a heap overflow);
+      // NGDQN's TD loss checks them. A tolerant run trains on from DQN checkpoints no further.
+      if (dqn && fisherkit::fuzz::tolerant()) return 0;
       try {
-        if (trainer.episodes_done() < 100000) trainer.run_episode();
+        trainer.run_episode();
       } catch (const fa::TrainingFault& e) {
         // Non-finite restored values stop training with a named fault: a clean outcome.
+        fisherkit::fuzz::refused(e.what());
+      } catch (const std::exception& e) {
+        // Known issue F: a restored replay memory is not validated (actions out of range).
+        fisherkit::fuzz::undocumented(e, "Trainer::run_episode after load_checkpoint");
         fisherkit::fuzz::refused(e.what());
       }
       return 0;

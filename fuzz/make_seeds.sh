@@ -31,7 +31,7 @@ for preset in ngdqn-cg dqn; do
   d="$work/$preset"
   join "$out/analysis_runs/$preset" "$d/config.json" "$d/episodes.csv" "$d/summary.json"
 done
-"$bin/bench_inversion" --episodes 8 --every 10 --no-figures --out "$work/inversion" \
+"$bin/bench_inversion" --episodes 10 --seed 3 --every 10 --no-figures --out "$work/inversion" \
   >/dev/null 2>&1
 d="$work/inversion"
 join "$out/analysis_inversion/bench_inversion" "$d/per_update.csv" "$d/eigen.csv" "$d/run.json"
