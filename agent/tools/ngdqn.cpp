@@ -62,6 +62,12 @@ RunOptions run_options_from(const nlohmann::json& j) {
   return r;
 }
 
+void check_run_options(const RunOptions& run) {
+  if (run.log_every < 1) throw BadInput("--log-every must be >= 1");
+  if (run.log_episodes < -1 || run.log_episodes == 0) throw BadInput("--log-episodes must be >= 1");
+  if (run.checkpoint_every < 0) throw BadInput("--checkpoint-every must be >= 0");
+}
+
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
   if (!in) throw BadInput("cannot read " + p.string());
@@ -90,7 +96,25 @@ int train_folder(const fs::path& dir, const Config& config, const RunOptions& ru
                  const std::string& progress) {
   Trainer trainer(config);
   const fs::path checkpoint = dir / "checkpoint.bin";
-  if (resume && fs::exists(checkpoint)) trainer.load_checkpoint(checkpoint.string());
+  // Everything a resume reads is checked before the first file of the folder is rewritten.
+  if (resume && fs::exists(checkpoint)) {
+    try {
+      trainer.load_checkpoint(checkpoint.string());
+    } catch (const std::exception& e) {
+      throw BadInput(checkpoint.string() + ": " + e.what());
+    }
+  }
+  if (resume && !run.log_fisher.empty() && fs::exists(run.log_fisher)) {
+    try {
+      const fisherkit::fisher::FisherLogReader log(run.log_fisher);
+      if (log.network().spec().layers != trainer.network().spec().layers ||
+          log.network().spec().activation != trainer.network().spec().activation)
+        throw BadInput(run.log_fisher + ": the Fisher log's network is not this run's");
+      for (std::int64_t i = 0; i < log.count(); ++i) (void)log.read(i);
+    } catch (const fisherkit::fisher::FisherLogError& e) {
+      throw BadInput(e.what());
+    }
+  }
 
   if (!resume) {
     write_json_file((dir / "config.json").string(), to_json(config));
@@ -296,15 +320,15 @@ int main(int argc, char** argv) {
       } catch (const nlohmann::json::exception& e) {
         throw BadInput(dir.string() + ": " + e.what());
       }
+      check_run_options(r);
       return train_folder(dir, c, r, true, progress);
     }
     if (preset.empty()) throw BadInput("train needs --preset (or --resume DIR)");
     if (env.empty()) throw BadInput("train needs --env");
     if (out.empty()) throw BadInput("train needs --out DIR");
-    if (run.log_every < 1) throw BadInput("--log-every must be >= 1");
-    if (run.log_episodes < -1 || run.log_episodes == 0)
-      throw BadInput("--log-episodes must be >= 1");
-    if (run.checkpoint_every < 0) throw BadInput("--checkpoint-every must be >= 0");
+    check_run_options(run);
+    if (!run.log_fisher.empty() && !fs::is_directory(fs::absolute(run.log_fisher).parent_path()))
+      throw BadInput("--log-fisher " + run.log_fisher + ": no such folder");
     const Config config = resolve(preset, env, episodes, seed, overrides);
     if (!run.log_fisher.empty() && config.algorithm != Algorithm::ngdqn)
       throw BadInput("--log-fisher records natural-gradient solves: it needs an ngdqn preset");

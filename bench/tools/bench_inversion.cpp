@@ -30,6 +30,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace fs = std::filesystem;
 using namespace fisherkit;
@@ -179,6 +180,9 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   auto recorded_or = [&](const char* key, auto fallback) {
     using T = decltype(fallback);
     if (recorded.is_object() && recorded.contains(key) && !recorded[key].is_null()) {
+      // nlohmann casts a float to an integer unchecked (undefined behaviour out of range).
+      if constexpr (std::is_integral_v<T>)
+        if (recorded[key].is_number_float()) return fallback;
       try {
         return recorded[key].get<T>();
       } catch (const nlohmann::json::exception&) {
@@ -298,7 +302,9 @@ int main(int argc, char** argv) {
       }
     } else {
       try {
-        const fisher::FisherLogReader probe(cli.replay);  // a bad log is bad input: nothing written
+        // A bad log is bad input: every snapshot is read before anything is written.
+        const fisher::FisherLogReader probe(cli.replay);
+        for (std::int64_t i = 0; i < probe.count(); ++i) (void)probe.read(i);
       } catch (const std::exception& e) {
         throw UsageError(std::string("--replay: ") + e.what());
       }
