@@ -18,6 +18,7 @@ packages=(
   gnuplot-nox            # figures (PNG, SVG)
   python3 python3-numpy python3-h5py python3-pandas  # tests that read our files as a Python user does
   slurmctld slurmd slurm-client munge  # sweep's Slurm backend and its tests (scripts/slurm-local.sh)
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev  # the fuzz build: libFuzzer targets with ASan/UBSan
 )
 
 missing=()

@@ -305,7 +305,9 @@ int main(int argc, char** argv) {
       }
     } else {
       try {
-        const fisher::FisherLogReader probe(cli.replay);  // a bad log is bad input: nothing written
+        // A bad log is bad input: every snapshot is read before anything is written.
+        const fisher::FisherLogReader probe(cli.replay);
+        for (std::int64_t i = 0; i < probe.count(); ++i) (void)probe.read(i);
       } catch (const std::exception& e) {
         throw UsageError(std::string("--replay: ") + e.what());
       }

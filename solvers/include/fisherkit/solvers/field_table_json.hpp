@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,6 +40,33 @@ T value_from_json(const nlohmann::json& j, std::string_view key) {
   } else if constexpr (is_optional<T>::value) {
     if (j.is_null()) return std::nullopt;
     return value_from_json<typename T::value_type>(j, key);
+  } else if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    // nlohmann converts a float or an out-of-range integer unchecked (undefined behaviour).
+    auto wrong = [&] {
+      return std::invalid_argument("field '" + std::string(key) + "': wrong type (" + j.dump() +
+                                   ")");
+    };
+    if (j.is_number_unsigned()) {
+      const auto v = j.get<std::uint64_t>();
+      if (v > static_cast<std::uint64_t>(std::numeric_limits<T>::max())) throw wrong();
+      return static_cast<T>(v);
+    }
+    if (!j.is_number_integer()) throw wrong();
+    const auto v = j.get<std::int64_t>();
+    if (std::is_unsigned_v<T> && v < 0) throw wrong();
+    if constexpr (std::is_signed_v<T>) {
+      if (v < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
+          v > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
+        throw wrong();
+    }
+    return static_cast<T>(v);
+  } else if constexpr (is_vector<T>::value) {
+    if (!j.is_array())
+      throw std::invalid_argument("field '" + std::string(key) + "': wrong type (" + j.dump() +
+                                  ")");
+    T out;
+    for (const auto& e : j) out.push_back(value_from_json<typename T::value_type>(e, key));
+    return out;
   } else {
     try {
       return j.get<T>();
