@@ -101,6 +101,15 @@ TEST(FieldTable, ReadingRefusesMissingFieldsWrongTypesAndUnknownEnumValues) {
   nlohmann::json colour = j;
   colour["colour"] = "blue";
   refused(colour, "unknown value 'blue' (known: red, green)");
+  for (const nlohmann::json& bad : {nlohmann::json(1.5), nlohmann::json(1e300),
+                                    nlohmann::json(4294967296LL), nlohmann::json(true)}) {
+    nlohmann::json number = j;
+    number["count"] = bad;  // never converted unchecked (undefined behaviour in nlohmann)
+    refused(number, "field 'count': wrong type");
+  }
+  nlohmann::json negative_seed = j;
+  negative_seed["seed"] = -1;
+  refused(negative_seed, "field 'seed': wrong type");
   EXPECT_TRUE(has_field<Example>("rate"));
   EXPECT_FALSE(has_field<Example>("speed"));
 }
