@@ -3,22 +3,44 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include <unistd.h>
 
 namespace fisherkit::agent {
 
 const char* episodes_csv_header() {
-  return "episode,steps,return,epsilon,learning_rate,damping,solver_iterations,solve_seconds,"
-         "wall_seconds";
+  static const std::string header = [] {
+    std::string h;
+    for_each_episode_field([&h](const auto& field) {
+      if (!field.csv) return;
+      if (!h.empty()) h += ',';
+      h += field.name;
+    });
+    return h;
+  }();
+  return header.c_str();
 }
 
 std::string to_csv_line(const EpisodeRecord& r) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, "%lld,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
-                static_cast<long long>(r.episode), r.steps, r.ret, r.epsilon, r.learning_rate,
-                r.damping, r.solver_iterations, r.solve_seconds, r.wall_seconds);
-  return buf;
+  std::string line;
+  bool first = true;
+  for_each_episode_field([&](const auto& field) {
+    if (!field.csv) return;
+    using T = typename std::decay_t<decltype(field)>::type;
+    const T v = r.*field.member;
+    char buf[64];
+    if constexpr (std::is_same_v<T, double>)
+      std::snprintf(buf, sizeof buf, "%.17g", v);
+    else if constexpr (std::is_same_v<T, int>)
+      std::snprintf(buf, sizeof buf, "%d", v);
+    else
+      std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v));
+    if (!first) line += ',';
+    first = false;
+    line += buf;
+  });
+  return line;
 }
 
 std::optional<double> best_window_average(const std::vector<double>& returns, std::size_t window) {

@@ -24,20 +24,32 @@ void check_batch(const Mlp& net, const Matrix& states, const ConstIndexRef& acti
   if (!targets.allFinite()) throw std::invalid_argument("td_loss: targets contain NaN or Inf");
 }
 
-// Fills the residuals Q(s_j, a_j) − y_j into the output-weight matrix (zero elsewhere) and
-// returns the loss.
-double residuals(const Mlp& net, ConstVectorRef theta, const Matrix& states,
-                 const ConstIndexRef& actions, ConstVectorRef targets, TdLossWorkspace& ws) {
+}  // namespace
+
+const Vector& td_residuals(const Mlp& net, ConstVectorRef theta, const Matrix& states,
+                           const ConstIndexRef& actions, ConstVectorRef targets,
+                           TdLossWorkspace& ws) {
   check_batch(net, states, actions, targets);
   net.forward(theta, states, ws.net);
   const Matrix& q = ws.net.output();
   const Eigen::Index n = states.rows();
+  ws.residuals.resize(n);
+  for (Eigen::Index j = 0; j < n; ++j) ws.residuals[j] = q(j, actions[j]) - targets[j];
+  return ws.residuals;
+}
+
+namespace {
+
+// Puts the residuals into the output-weight matrix (zero elsewhere) and returns the loss.
+double residuals(const Mlp& net, ConstVectorRef theta, const Matrix& states,
+                 const ConstIndexRef& actions, ConstVectorRef targets, TdLossWorkspace& ws) {
+  const Vector& r = td_residuals(net, theta, states, actions, targets, ws);
+  const Eigen::Index n = states.rows();
   ws.output_weights.setZero(n, net.outputs());
   double sum = 0.0;
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double r = q(j, actions[j]) - targets[j];
-    ws.output_weights(j, actions[j]) = r;
-    sum += r * r;
+    ws.output_weights(j, actions[j]) = r[j];
+    sum += r[j] * r[j];
   }
   return sum / static_cast<double>(n);
 }

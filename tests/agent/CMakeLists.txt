@@ -5,5 +5,8 @@ fisherkit_add_test(NAME agent_unit
           test_damping.cpp test_config.cpp test_episode_log.cpp test_progress.cpp
   LIBS fisherkit::agent)
 fisherkit_add_test(NAME agent_trainer SOURCES test_trainer.cpp LIBS fisherkit::agent)
+# Replaces global operator new and malloc: an executable of its own.
+fisherkit_add_test(NAME agent_allocations SOURCES test_trainer_allocations.cpp
+  LIBS fisherkit::agent)
 fisherkit_add_test(NAME agent_cli SOURCES test_ngdqn_cli.cpp LIBS fisherkit::agent)
 add_dependencies(agent_cli ngdqn)

@@ -5,8 +5,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <random>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 using namespace fisherkit::agent;
 
@@ -69,5 +73,64 @@ TEST(EpisodeCsv, HasTheDocumentedColumnsAndRoundTripPrecision) {
     int lines = 0;
     while (std::getline(in, line)) ++lines;
     EXPECT_EQ(lines, 3);
+  }
+}
+
+// One table defines the record's fields; the CSV header and rows and the checkpoint read it.
+TEST(EpisodeFields, TheTableListsEveryFieldOnceInTheRecordsOrder) {
+  std::vector<std::string> names, csv, timing;
+  std::size_t bytes = 0;
+  for_each_episode_field([&](const auto& f) {
+    names.push_back(f.name);
+    if (f.csv) csv.push_back(f.name);
+    if (f.timing) timing.push_back(f.name);
+    bytes += sizeof(typename std::decay_t<decltype(f)>::type);
+  });
+  EXPECT_EQ(names, (std::vector<std::string>{"episode", "steps", "return", "epsilon",
+                                             "learning_rate", "damping", "solver_iterations",
+                                             "solve_seconds", "wall_seconds", "updates"}));
+  EXPECT_EQ(timing, (std::vector<std::string>{"solve_seconds", "wall_seconds"}));
+  std::string header;
+  for (const auto& n : csv) header += (header.empty() ? "" : ",") + n;
+  EXPECT_EQ(header, episodes_csv_header());
+  // The checkpoint's record: i64, i32, seven doubles, i64 (agent/README.md, version 1).
+  EXPECT_EQ(bytes, 8u + 4u + 7u * 8u + 8u);
+  // Each member once: writing each field's index into a record touches them all.
+  EpisodeRecord r;
+  int i = 0;
+  for_each_episode_field([&](const auto& f) { r.*f.member = ++i; });
+  EXPECT_EQ(r.episode, 1);
+  EXPECT_EQ(r.steps, 2);
+  EXPECT_EQ(r.ret, 3);
+  EXPECT_EQ(r.epsilon, 4);
+  EXPECT_EQ(r.learning_rate, 5);
+  EXPECT_EQ(r.damping, 6);
+  EXPECT_EQ(r.solver_iterations, 7);
+  EXPECT_EQ(r.solve_seconds, 8);
+  EXPECT_EQ(r.wall_seconds, 9);
+  EXPECT_EQ(r.updates, 10);
+}
+
+// The rows are what episodes.csv always held: %lld, %d, then %.17g for every double.
+TEST(EpisodeCsv, RowsKeepTheDocumentedFormatForAnyValues) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  for (int k = 0; k < 200; ++k) {
+    EpisodeRecord r;
+    r.episode = static_cast<std::int64_t>(rng() >> 1);
+    r.steps = static_cast<int>(rng() % 100000) - 50000;
+    r.ret = u(rng);
+    r.epsilon = u(rng) * 1e-300;
+    r.learning_rate = k % 7 == 0 ? 0.0 : u(rng) / 3;
+    r.damping = k % 5 == 0 ? std::numeric_limits<double>::infinity() : u(rng) * 1e200;
+    r.solver_iterations = k;
+    r.solve_seconds = u(rng) * 1e-9;
+    r.wall_seconds = -u(rng);
+    r.updates = k;
+    char expected[512];
+    std::snprintf(expected, sizeof expected, "%lld,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
+                  static_cast<long long>(r.episode), r.steps, r.ret, r.epsilon, r.learning_rate,
+                  r.damping, r.solver_iterations, r.solve_seconds, r.wall_seconds);
+    EXPECT_EQ(to_csv_line(r), expected);
   }
 }

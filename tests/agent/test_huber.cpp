@@ -1,4 +1,5 @@
 #include "fisherkit/agent/huber.hpp"
+#include "fisherkit/fisher/td_loss.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,6 +20,19 @@ TEST(Huber, DerivativeIsTheErrorClippedToDelta) {
   for (double e : {-2.3, -0.7, 0.1, 1.9}) {
     const double h = 1e-6;
     EXPECT_NEAR(huber_derivative(e), (huber(e + h) - huber(e - h)) / (2 * h), 1e-8);
+  }
+}
+
+// DQN's TD losses as fisher::td_loss_and_gradient's per-residual losses.
+TEST(Huber, ResidualLossesAreHuberAndTheSquare) {
+  static_assert(fisherkit::fisher::ResidualLoss<HuberResidualLoss>);
+  static_assert(fisherkit::fisher::ResidualLoss<SquaredResidualLoss>);
+  for (double e : {-3.0, -1.0, -0.4, 0.0, 0.3, 1.0, 2.5}) {
+    EXPECT_EQ(HuberResidualLoss{}.value(e), huber(e));
+    EXPECT_EQ(HuberResidualLoss{2.0}.value(e), huber(e, 2.0));
+    EXPECT_EQ(HuberResidualLoss{2.0}.derivative(e), huber_derivative(e, 2.0));
+    EXPECT_EQ(SquaredResidualLoss{}.value(e), e * e);
+    EXPECT_EQ(SquaredResidualLoss{}.derivative(e), 2.0 * e);
   }
 }
 

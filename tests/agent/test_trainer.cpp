@@ -1,6 +1,8 @@
-// The training loop as a library: TD targets, determinism, checkpoint round trips, the update
-// observer's contract, every solver on the live system, damping adaptation, and the NaN stop.
+// The training loop as a library: TD targets, determinism, checkpoint round trips and layout, the
+// update observer's contract, every solver on the live system, damping adaptation, the NaN stop,
+// and step-by-step control.
 
+#include "fisherkit/agent/binary_io.hpp"
 #include "fisherkit/agent/natural_gradient_solver.hpp"
 #include "fisherkit/agent/td_targets.hpp"
 #include "fisherkit/agent/trainer.hpp"
@@ -9,8 +11,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 using namespace fisherkit::agent;
 using ::testing::HasSubstr;
@@ -279,8 +283,8 @@ TEST(Trainer, EpisodeRecordsAreConsistent) {
   EXPECT_FALSE(t.best_100().has_value());
 }
 
-// Without an observer the Krylov steppers reuse the TD loss's forward pass for F v; with one
-// they use the FisherOperator object. Both must give the same run, bit for bit.
+// Observing a run does not change it, bit for bit (the observer is handed the FisherOperator the
+// stepper solves with, on the TD loss's forward pass).
 TEST(Trainer, ObservingARunDoesNotChangeIt) {
   for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg"}) {
     Trainer plain(small(preset)), observed(small(preset));
@@ -291,5 +295,157 @@ TEST(Trainer, ObservingARunDoesNotChangeIt) {
     EXPECT_GT(seen, 0);
     EXPECT_EQ(plain.parameters(), observed.parameters()) << preset;
     expect_same_deterministic_columns(plain.history(), observed.history());
+  }
+}
+
+// run_episode() is begin_episode(), step() until it returns true, and end_episode().
+TEST(Trainer, StepByStepIsRunEpisode) {
+  for (const char* preset : {"ngdqn-cg", "dqn-target"}) {
+    Trainer whole(small(preset)), stepped(small(preset));
+    whole.run(6);
+    std::int64_t steps = 0;
+    for (int e = 0; e < 6; ++e) {
+      stepped.begin_episode();
+      EXPECT_TRUE(stepped.in_episode());
+      while (!stepped.step()) ++steps;
+      ++steps;
+      EXPECT_TRUE(stepped.in_episode());
+      const EpisodeRecord r = stepped.end_episode();
+      EXPECT_FALSE(stepped.in_episode());
+      EXPECT_EQ(r.episode, e);
+    }
+    EXPECT_EQ(steps, whole.total_steps());
+    EXPECT_EQ(stepped.total_steps(), whole.total_steps());
+    EXPECT_EQ(stepped.parameters(), whole.parameters()) << preset;
+    expect_same_deterministic_columns(whole.history(), stepped.history());
+  }
+}
+
+TEST(Trainer, StepCallsOutOfOrderAndMidEpisodeCheckpointsAreRefused) {
+  const fisherkit::test_support::ScratchFolder scratch("agent");
+  const std::string path = (scratch / "checkpoint.bin").string();
+  Trainer t(small("ngdqn-minresqlp"));
+  EXPECT_THROW(t.step(), std::logic_error);
+  EXPECT_THROW(t.end_episode(), std::logic_error);
+  t.begin_episode();
+  EXPECT_THROW(t.begin_episode(), std::logic_error);
+  EXPECT_THROW(t.end_episode(), std::logic_error);  // the episode has not ended
+  EXPECT_THROW(t.save_checkpoint(path), std::logic_error);
+  EXPECT_FALSE(std::filesystem::exists(path));
+  t.step();
+  // run_episode() finishes the running episode.
+  const EpisodeRecord r = t.run_episode();
+  EXPECT_EQ(r.episode, 0);
+  EXPECT_EQ(r.steps, t.total_steps());
+  t.save_checkpoint(path);
+  t.begin_episode();
+  while (!t.step()) {
+  }
+  EXPECT_THROW(t.step(), std::logic_error);  // after the episode's last step
+  // A checkpoint load drops the running episode.
+  t.load_checkpoint(path);
+  EXPECT_FALSE(t.in_episode());
+  EXPECT_EQ(t.episodes_done(), 1);
+  EXPECT_EQ(t.run_episode().episode, 1);
+}
+
+// The checkpoint's layout, read field by field in the order agent/README.md documents.
+TEST(Checkpoint, LayoutIsVersionOneFieldByField) {
+  namespace bin = fisherkit::agent::binary;
+  const fisherkit::test_support::ScratchFolder scratch("agent");
+  for (const char* preset : {"ngdqn-minresqlp", "dqn-target"}) {
+    const std::string path = (scratch / (std::string(preset) + ".bin")).string();
+    Trainer t(small(preset));
+    t.run(5);
+    ASSERT_GT(t.updates(), 0);
+    t.save_checkpoint(path);
+    std::ifstream in(path, std::ios::binary);
+    char magic[8];
+    in.read(magic, 8);
+    EXPECT_EQ(std::string(magic, 8), "FKAGENT1");
+    EXPECT_EQ(bin::read<std::uint32_t>(in, "version"), 1u);
+    EXPECT_EQ(nlohmann::json::parse(bin::read_string(in, "config")), to_json(t.config()));
+    EXPECT_EQ(bin::read<std::int64_t>(in, "episodes"), t.episodes_done());
+    EXPECT_EQ(bin::read<std::int64_t>(in, "steps"), t.total_steps());
+    EXPECT_EQ(bin::read<std::int64_t>(in, "updates"), t.updates());
+    EXPECT_EQ(bin::read<double>(in, "lr"), t.learning_rate());
+    EXPECT_EQ(bin::read<double>(in, "damping"), t.damping());
+    const double wall = bin::read<double>(in, "wall");
+    EXPECT_GE(wall, t.history().back().wall_seconds);
+    EXPECT_LE(wall, t.wall_seconds());
+    const auto timing = t.timing();
+    const double n = static_cast<double>(t.updates());
+    EXPECT_DOUBLE_EQ(bin::read<double>(in, "update seconds") / n, timing.mean_update_seconds);
+    EXPECT_DOUBLE_EQ(bin::read<double>(in, "solve seconds") / n, timing.mean_solve_seconds);
+    EXPECT_DOUBLE_EQ(bin::read<double>(in, "iterations") / n, timing.mean_solver_iterations);
+    EXPECT_EQ(bin::read_eigen(in, "theta"), t.parameters());
+    EXPECT_EQ(bin::read_eigen(in, "target").size(), t.parameters().size());
+    const auto has_adam = bin::read<std::uint8_t>(in, "adam flag");
+    EXPECT_EQ(has_adam, t.config().algorithm == Algorithm::dqn ? 1 : 0);
+    if (has_adam) {
+      EXPECT_EQ(bin::read<std::int64_t>(in, "adam steps"), t.updates());
+      EXPECT_EQ(bin::read_eigen(in, "m").size(), t.parameters().size());
+      EXPECT_EQ(bin::read_eigen(in, "v").size(), t.parameters().size());
+    }
+    bin::read<std::int32_t>(in, "eps kind");
+    for (const char* what : {"start", "decay", "final"}) bin::read<double>(in, what);
+    bin::read<std::int64_t>(in, "eps steps");
+    EXPECT_EQ(bin::read<std::int64_t>(in, "eps t"), t.total_steps());
+    EXPECT_EQ(bin::read<double>(in, "eps value"), t.epsilon());
+    EXPECT_EQ(bin::read<std::int32_t>(in, "capacity"), t.config().memory_size);
+    EXPECT_EQ(bin::read<std::int32_t>(in, "obs"), 4);
+    const auto size = bin::read<std::int32_t>(in, "size");
+    EXPECT_EQ(size, std::min<std::int64_t>(t.total_steps(), t.config().memory_size));
+    bin::read<std::int32_t>(in, "next");
+    EXPECT_EQ(bin::read_vector<double>(in, "states").size(), 4u * size);
+    EXPECT_EQ(bin::read_vector<double>(in, "next states").size(), 4u * size);
+    EXPECT_EQ(bin::read_vector<int>(in, "actions").size(), std::size_t(size));
+    EXPECT_EQ(bin::read_vector<double>(in, "rewards").size(), std::size_t(size));
+    EXPECT_EQ(bin::read_vector<std::uint8_t>(in, "terminal").size(), std::size_t(size));
+    bin::read_string(in, "explore engine");
+    bin::read_string(in, "replay engine");
+    ASSERT_EQ(bin::read<std::uint64_t>(in, "records"), t.history().size());
+    for (const auto& r : t.history()) {
+      EXPECT_EQ(bin::read<std::int64_t>(in, "episode"), r.episode);
+      EXPECT_EQ(bin::read<int>(in, "steps"), r.steps);
+      EXPECT_EQ(bin::read<double>(in, "return"), r.ret);
+      EXPECT_EQ(bin::read<double>(in, "epsilon"), r.epsilon);
+      EXPECT_EQ(bin::read<double>(in, "learning rate"), r.learning_rate);
+      EXPECT_EQ(bin::read<double>(in, "damping"), r.damping);
+      EXPECT_EQ(bin::read<double>(in, "iterations"), r.solver_iterations);
+      EXPECT_EQ(bin::read<double>(in, "solve seconds"), r.solve_seconds);
+      EXPECT_EQ(bin::read<double>(in, "wall seconds"), r.wall_seconds);
+      EXPECT_EQ(bin::read<std::int64_t>(in, "updates"), r.updates);
+    }
+    EXPECT_EQ(bin::read<std::uint64_t>(in, "end"), 0x444e454b43484b46ULL);
+    EXPECT_EQ(in.peek(), std::char_traits<char>::eof());
+  }
+}
+
+// The observer's FisherOperator is the one the stepper solved with: on the TD loss's forward
+// pass at (θ, batch), the same products as an operator that runs its own, bit for bit.
+TEST(UpdateObserver, TheViewsFisherIsTheOperatorTheStepperSolvedWith) {
+  for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg"}) {
+    const Config c = small(preset);
+    Trainer t(c);
+    int checked = 0;
+    t.set_update_observer([&](const UpdateView& v) {
+      if (v.update % 5 != 0) return;
+      EXPECT_EQ(&v.fisher.states(), &v.states);
+      EXPECT_EQ(&v.fisher.theta(), &v.theta);
+      const fisherkit::fisher::FisherOperator own(v.net, v.theta, v.states, v.fisher_beta);
+      Eigen::VectorXd a(own.size()), b(own.size());
+      own.apply(v.grad, a);
+      v.fisher.apply(v.grad, b);
+      EXPECT_EQ(a, b);
+      NaturalGradientSolver s({c.solver, c.solver_rtol, c.solver_maxit});
+      fisherkit::solvers::SolveResult r;
+      s.solve(own, v.grad, v.damping, r);
+      EXPECT_EQ(r.x, v.solve.x) << preset << " update " << v.update;
+      EXPECT_EQ(r.stats.iterations, v.solve.stats.iterations);
+      ++checked;
+    });
+    t.run(4);
+    EXPECT_GT(checked, 0);
   }
 }

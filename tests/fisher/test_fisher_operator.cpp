@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 namespace fisherkit::fisher {
 namespace {
 
@@ -105,6 +107,66 @@ TEST_P(FisherOperatorTest, RefreshFollowsThetaChangedInPlace) {
   EXPECT_EQ(a, b);
 }
 
+// On a borrowed forward pass (the TD loss's, in the agent) the operator runs none of its own and
+// every product is the one of the operator that ran its own, bit for bit.
+TEST_P(FisherOperatorTest, OnABorrowedForwardPassEveryProductIsTheSameBitForBit) {
+  for (double beta : {1.0, 0.7}) {
+    const FisherOperator own(*net_, theta_, states_, beta);
+    MlpWorkspace ws;
+    net_->forward(theta_, states_, ws);
+    const Matrix q = ws.output();
+    const FisherOperator borrowed(*net_, theta_, ws, beta);
+    EXPECT_EQ(&borrowed.states(), &states_);
+    EXPECT_EQ(borrowed.batch_size(), own.batch_size());
+    EXPECT_EQ(borrowed.scale(), own.scale());
+    Vector a(own.size()), b(own.size());
+    own.apply(v_, a);
+    borrowed.apply(v_, b);
+    EXPECT_EQ(a, b) << "beta " << beta;
+    EXPECT_EQ(own.jacobian(), borrowed.jacobian());
+    EXPECT_EQ(own.explicit_matrix(), borrowed.explicit_matrix());
+    Matrix ga, gb;
+    own.gram(ga);
+    borrowed.gram(gb);
+    EXPECT_EQ(ga, gb);
+    Vector ua(own.jacobian_rows()), ub(own.jacobian_rows());
+    own.jacobian_times(v_, ua);
+    borrowed.jacobian_times(v_, ub);
+    EXPECT_EQ(ua, ub);
+    own.jacobian_transpose_times(ua, a);
+    borrowed.jacobian_transpose_times(ua, b);
+    EXPECT_EQ(a, b);
+    // The products wrote their scratch space into ws, never its forward pass.
+    EXPECT_EQ(ws.output(), q);
+    borrowed.apply(v_, b);
+    own.apply(v_, a);
+    EXPECT_EQ(a, b);
+  }
+}
+
+TEST_P(FisherOperatorTest, OnABorrowedForwardPassRefreshAndANewForwardPassMoveIt) {
+  Vector theta = theta_;
+  MlpWorkspace ws;
+  net_->forward(theta, states_, ws);
+  FisherOperator borrowed(*net_, theta, ws);
+  theta *= 1.3;
+  borrowed.refresh();
+  const FisherOperator fresh(*net_, theta, states_);
+  Vector a(fresh.size()), b(fresh.size());
+  fresh.apply(v_, a);
+  borrowed.apply(v_, b);
+  EXPECT_EQ(a, b);
+  // A forward pass into the workspace by someone else (the agent's TD loss at the next update).
+  theta *= 0.5;
+  const Matrix other = 2.0 * states_;
+  net_->forward(theta, other, ws);
+  const FisherOperator fresh_other(*net_, theta, other);
+  EXPECT_EQ(&borrowed.states(), &other);
+  fresh_other.apply(v_, a);
+  borrowed.apply(v_, b);
+  EXPECT_EQ(a, b);
+}
+
 INSTANTIATE_TEST_SUITE_P(Networks, FisherOperatorTest,
                          ::testing::ValuesIn(testing::network_cases()),
                          [](const auto& info) { return testing::case_name(info.param); });
@@ -121,7 +183,28 @@ TEST(FisherOperatorErrors, RejectsBadBetaAndSizes) {
   EXPECT_THROW(f.apply(theta, y), std::invalid_argument);
   Vector u(5);
   EXPECT_THROW(f.jacobian_times(theta, u), std::invalid_argument);
+  MlpWorkspace empty;
+  EXPECT_THROW(FisherOperator(net, theta, empty), std::invalid_argument);
+  MlpWorkspace ws;
+  net.forward(theta, s, ws);
+  EXPECT_THROW(FisherOperator(net, theta, ws, 0.0), std::invalid_argument);
+  const Vector short_theta = Vector::Zero(net.num_params() - 1);
+  EXPECT_THROW(FisherOperator(net, short_theta, ws), std::invalid_argument);
+  const Mlp other({{2, 3, 3}, Activation::tanh});
+  const Vector other_theta = Vector::Zero(other.num_params());
+  EXPECT_THROW(FisherOperator(other, other_theta, ws), std::invalid_argument);
 }
+
+// θ, S and a borrowed forward pass are kept by reference: temporaries do not compile.
+static_assert(std::is_constructible_v<FisherOperator, const Mlp&, const Vector&, const Matrix&>);
+static_assert(!std::is_constructible_v<FisherOperator, const Mlp&, Vector, const Matrix&>);
+static_assert(!std::is_constructible_v<FisherOperator, const Mlp&, const Vector&, Matrix>);
+static_assert(!std::is_constructible_v<FisherOperator, const Mlp&, const Vector&, Matrix, double>);
+static_assert(std::is_constructible_v<FisherOperator, const Mlp&, const Vector&, MlpWorkspace&>);
+static_assert(!std::is_constructible_v<FisherOperator, const Mlp&, Vector, MlpWorkspace&>);
+static_assert(!std::is_constructible_v<FisherOperator, const Mlp&, const Vector&, MlpWorkspace>);
+static_assert(
+    !std::is_constructible_v<FisherOperator, const Mlp&, const Vector&, const MlpWorkspace&>);
 
 }  // namespace
 }  // namespace fisherkit::fisher

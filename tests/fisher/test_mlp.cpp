@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace fisherkit::fisher {
 namespace {
@@ -86,16 +87,30 @@ TEST(MlpErrors, BadSpecsAndShapesAreRejected) {
   const Mlp net({{3, 4, 2}, Activation::relu});
   MlpWorkspace ws;
   const Vector theta = Vector::Zero(net.num_params());
-  EXPECT_THROW(net.forward(Vector::Zero(5), Matrix::Zero(2, 3), ws), std::invalid_argument);
+  const Matrix s = Matrix::Zero(2, 3);  // named: forward keeps a pointer to the states
+  EXPECT_THROW(net.forward(Vector::Zero(5), s, ws), std::invalid_argument);
   const Matrix wrong_cols = Matrix::Zero(2, 4);
   EXPECT_THROW(net.forward(theta, wrong_cols, ws), std::invalid_argument);
   Matrix jv;
   EXPECT_THROW(net.jvp(theta, theta, ws, jv), std::invalid_argument);  // no forward pass yet
-  const Matrix s = Matrix::Zero(2, 3);
   net.forward(theta, s, ws);
   Vector g(net.num_params());
   EXPECT_THROW(net.vjp(theta, Matrix::Zero(3, 2), ws, g), std::invalid_argument);
 }
+
+// forward keeps a pointer to the states (MlpWorkspace::layer_input(0)): a temporary, or an Eigen
+// expression that would be converted into one, would dangle, so it does not compile.
+template <class States>
+concept ForwardTakes = requires(const Mlp& net, const Vector& theta, States&& states,
+                                MlpWorkspace& ws) {
+  net.forward(theta, std::forward<States>(states), ws);
+};
+static_assert(ForwardTakes<const Matrix&>);
+static_assert(ForwardTakes<Matrix&>);
+static_assert(!ForwardTakes<Matrix>);
+static_assert(!ForwardTakes<Matrix&&>);
+static_assert(!ForwardTakes<decltype(Matrix::Zero(2, 3))>);
+static_assert(!ForwardTakes<decltype(std::declval<const Matrix&>().topRows(2))>);
 
 class MlpDerivatives : public ::testing::TestWithParam<NetworkCase> {
  protected:

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace fisherkit::agent {
@@ -24,6 +25,38 @@ struct EpisodeRecord {
   double wall_seconds = 0;   ///< since the run started (resumed runs include earlier sessions)
   std::int64_t updates = 0;  ///< updates made during the episode (not a CSV column)
 };
+
+/// One field of EpisodeRecord, as the field table below lists it.
+template <class T>
+struct EpisodeField {
+  using type = T;
+  const char* name;  ///< its episodes.csv column (also the name in messages)
+  T EpisodeRecord::*member;
+  bool csv;     ///< a column of episodes.csv (updates is not)
+  bool timing;  ///< a wall-clock measurement: the one thing two runs of a seed do not share
+};
+
+/// The fields of EpisodeRecord in their one order: every writer of a record reads this table —
+/// episodes.csv's header and rows (int fields %d / %lld, doubles %.17g) and the checkpoint's
+/// records (the raw values, native-endian, in this order).
+inline constexpr auto episode_record_fields = std::tuple{
+    EpisodeField<std::int64_t>{"episode", &EpisodeRecord::episode, true, false},
+    EpisodeField<int>{"steps", &EpisodeRecord::steps, true, false},
+    EpisodeField<double>{"return", &EpisodeRecord::ret, true, false},
+    EpisodeField<double>{"epsilon", &EpisodeRecord::epsilon, true, false},
+    EpisodeField<double>{"learning_rate", &EpisodeRecord::learning_rate, true, false},
+    EpisodeField<double>{"damping", &EpisodeRecord::damping, true, false},
+    EpisodeField<double>{"solver_iterations", &EpisodeRecord::solver_iterations, true, false},
+    EpisodeField<double>{"solve_seconds", &EpisodeRecord::solve_seconds, true, true},
+    EpisodeField<double>{"wall_seconds", &EpisodeRecord::wall_seconds, true, true},
+    EpisodeField<std::int64_t>{"updates", &EpisodeRecord::updates, false, false},
+};
+
+/// Calls f(field) for every field of the table, in order.
+template <class F>
+constexpr void for_each_episode_field(F&& f) {
+  std::apply([&f](const auto&... field) { (f(field), ...); }, episode_record_fields);
+}
 
 /// The header line of episodes.csv (no newline).
 const char* episodes_csv_header();

@@ -13,6 +13,19 @@ double huber(double e, double delta = 1.0);
 /// d huber / d e: e clipped to [−δ, δ].
 double huber_derivative(double e, double delta = 1.0);
 
+/// DQN's per-residual TD losses, for fisher::td_loss_and_gradient's general form:
+/// L = (1/n) Σ ℓ(r_j) with the output weights ℓ'(r_j) / n.
+struct HuberResidualLoss {
+  double delta = 1.0;
+  double value(double r) const { return huber(r, delta); }
+  double derivative(double r) const { return huber_derivative(r, delta); }
+};
+/// ℓ(r) = r², ℓ'(r) = 2r (DQN with loss = squared).
+struct SquaredResidualLoss {
+  double value(double r) const { return r * r; }
+  double derivative(double r) const { return 2.0 * r; }
+};
+
 /// Scales g so its Euclidean norm is at most max_norm (tf.clip_by_global_norm with one tensor).
 /// Returns the norm before clipping.
 double clip_global_norm(Eigen::Ref<Eigen::VectorXd> g, double max_norm);

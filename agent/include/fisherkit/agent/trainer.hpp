@@ -2,14 +2,16 @@
 // The NGDQN / DQN training loop as a library: construct from a resolved Config, run episode by
 // episode (or all at once), observe every natural-gradient update, checkpoint and resume.
 //
-// One environment step:  ε-greedy action → env.step → store (s, a, r, s', terminal) → one update
-// once the memory holds max(learning_starts, batch_size) transitions → (DQN) target sync.
-// One NGDQN update (natural_gradient_update in trainer.cpp):
+// One environment step (EpisodeLoop in agent/src/episode_loop.cpp):  ε-greedy action →
+// env.step_into → store (s, a, r, s', terminal) → one update once the memory holds
+// max(learning_starts, batch_size) transitions → (DQN) target sync.
+// One NGDQN update (NaturalGradientStep in agent/src/natural_gradient_step.cpp):
 //   batch ← uniform sample;  y = r + γ (1 − terminal) max_a Q(s', a; θ);
 //   g = ∇θ (1/n) Σ (Q(s_j, a_j; θ) − y_j)²;  F = (β²/n) JᵀJ over all actions' outputs;
 //   solve (F + d I) x = g;  observer(…);  θ ← θ − α x;  d ← LM(d, ρ) if adapting;  α ← α (1 −
 //   decay).
-// One DQN update: the same targets from the target network, Huber loss, clipped g, Adam.
+// One DQN update (DqnStep in agent/src/dqn_step.cpp): the same targets from the target network,
+// Huber loss, clipped g, Adam.
 
 #include "fisherkit/agent/config.hpp"
 #include "fisherkit/agent/episode_log.hpp"
@@ -82,8 +84,8 @@ class Trainer {
 
   const Config& config() const;
   /// Called at every natural-gradient update, before θ is stepped (DQN's Adam updates do not
-  /// call it). With an observer set the Krylov steppers run on the FisherOperator object the view
-  /// hands out; the run is the same bit for bit either way.
+  /// call it). The view's FisherOperator is the one the stepper solved with (built on the TD
+  /// loss's forward pass); observing a run does not change it, bit for bit.
   void set_update_observer(UpdateObserver observer);
   void set_episode_observer(EpisodeObserver observer);
 
@@ -93,6 +95,20 @@ class Trainer {
   void run(std::int64_t episodes);
   /// Runs until episodes_done() == config().episodes.
   void run() { run(config().episodes); }
+
+  /// Step by step: run_episode() is begin_episode(), step() until it returns true, then
+  /// end_episode() (and it finishes an episode begun this way). begin_episode() resets the
+  /// environment for episode episodes_done(); step() takes one environment step and, once the
+  /// memory holds enough transitions, one update, and returns true when that step ended the
+  /// episode; end_episode() records the finished episode (history, best-100, the episode
+  /// observer) and returns its record. Calls out of this order throw std::logic_error, and so
+  /// does save_checkpoint() inside an episode (a checkpoint holds whole episodes);
+  /// load_checkpoint() drops a running episode. step() throws TrainingFault.
+  void begin_episode();
+  bool step();
+  EpisodeRecord end_episode();
+  /// Between begin_episode() and end_episode().
+  bool in_episode() const;
 
   std::int64_t episodes_done() const;
   std::int64_t total_steps() const;
@@ -112,6 +128,7 @@ class Trainer {
 
   /// Writes the whole state (network, target, optimiser, replay memory, engines, schedules,
   /// counters, the episodes so far) to `path` atomically (a temporary file renamed over it).
+  /// std::logic_error inside an episode (see begin_episode()).
   void save_checkpoint(const std::string& path) const;
   /// Restores a state saved by a Trainer of the same configuration (std::runtime_error naming
   /// the problem otherwise: missing, truncated, other version or other configuration).

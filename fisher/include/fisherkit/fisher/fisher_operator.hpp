@@ -23,6 +23,17 @@ class FisherOperator {
   FisherOperator(const Mlp&, Vector&&, const Matrix&, double = 1.0) = delete;
   FisherOperator(const Mlp&, const Vector&, Matrix&&, double = 1.0) = delete;
 
+  /// F on a forward pass already computed: `forward` holds Mlp::forward at θ on the states S
+  /// (e.g. TdLossWorkspace::net after td_loss_and_gradient), and the operator runs no forward pass
+  /// of its own — the products are those of the other constructor, bit for bit, one forward pass
+  /// cheaper. The operator is bound to `forward` by reference: the products write their scratch
+  /// space into it (never its cached activations), it must outlive the operator, and S is the
+  /// states it was last run on. A later Mlp::forward into it at θ (on the same or other states of
+  /// the same batch size) moves the operator there; refresh() re-runs it at θ on its states.
+  /// std::invalid_argument when `forward` holds no forward pass of `net`.
+  FisherOperator(const Mlp& net, const Vector& theta, MlpWorkspace& forward, double beta = 1.0);
+  FisherOperator(const Mlp&, Vector&&, MlpWorkspace&, double = 1.0) = delete;
+
   Eigen::Index size() const { return net_->num_params(); }
   /// y = F v.
   void apply(ConstVectorRef v, VectorRef y) const;
@@ -32,9 +43,9 @@ class FisherOperator {
 
   const Mlp& network() const { return *net_; }
   const Vector& theta() const { return *theta_; }
-  const Matrix& states() const { return *states_; }
+  const Matrix& states() const { return external_ ? external_->layer_input(0) : *states_; }
   double beta() const { return beta_; }
-  Eigen::Index batch_size() const { return states_->rows(); }
+  Eigen::Index batch_size() const { return states().rows(); }
   /// Rows of J: n·k.
   Eigen::Index jacobian_rows() const { return batch_size() * net_->outputs(); }
   /// β²/n, so that F = scale() · JᵀJ (the Woodbury solver's s).
@@ -54,11 +65,15 @@ class FisherOperator {
   FisherFactor factor() const;
 
  private:
+  // The forward pass the products use: the borrowed one, or the operator's own.
+  MlpWorkspace& ws() const { return external_ ? *external_ : own_; }
+
   const Mlp* net_;
   const Vector* theta_;
-  const Matrix* states_;
+  const Matrix* states_ = nullptr;  // the own forward pass's states (unused when borrowing)
   double beta_;
-  mutable MlpWorkspace ws_;
+  MlpWorkspace* external_ = nullptr;  // a borrowed forward pass
+  mutable MlpWorkspace own_;
   mutable Matrix jv_;
   mutable Matrix u_;
 };

@@ -92,6 +92,9 @@ class Mlp {
   /// Q = net(S), caching the activations in ws (ws keeps a pointer to S: S must outlive the
   /// products that follow and must not change in between).
   void forward(ConstVectorRef theta, const Matrix& states, MlpWorkspace& ws) const;
+  // ws keeps a pointer to S: a temporary (an rvalue, or an Eigen expression converted to one)
+  // would dangle, so it does not compile (as FisherOperator's θ and S).
+  void forward(ConstVectorRef theta, Matrix&& states, MlpWorkspace& ws) const = delete;
   /// Convenience: a fresh workspace, returns Q (allocates; not for inner loops).
   Matrix operator()(ConstVectorRef theta, const Matrix& states) const;
 

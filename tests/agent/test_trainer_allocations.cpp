@@ -1,0 +1,144 @@
+// The training loop allocates nothing per step once warmed up: global operator new is replaced in
+// this executable and counted, and so (with glibc) are malloc, calloc and realloc — Eigen's heap
+// allocations and the C library's — around 1,000 environment steps with their updates, for NGDQN
+// with the MINRES-QLP and CG steppers and for DQN with a target network. Episode boundaries
+// (the environment's reset, the episode record) are outside the counted steps.
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> g_news{0};
+std::atomic<long> g_mallocs{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  ++g_news;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+// glibc lets a program replace malloc and its siblings (and keeps its own under __libc_*); under
+// AddressSanitizer the sanitizer owns them, so only operator new is counted there.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define FISHERKIT_COUNT_MALLOC 1
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void __libc_free(void*);
+void* malloc(std::size_t size) {
+  ++g_mallocs;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  ++g_mallocs;
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  ++g_mallocs;
+  return __libc_realloc(p, size);
+}
+void free(void* p) {
+  __libc_free(p);
+}
+}
+#endif
+
+#include "fisherkit/agent/trainer.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace fisherkit::agent;
+
+namespace {
+
+struct Counts {
+  long news = 0, mallocs = 0;
+  std::int64_t steps = 0, updates = 0;
+};
+
+// Warms up for `warmup` episodes, then counts the allocations inside `steps` calls of step() (a
+// step that ends an episode is counted; the reset before and the record after are not).
+Counts count_allocations(Trainer& t, int warmup, int steps) {
+  t.run(warmup);
+  Counts c;
+  while (c.steps < steps) {
+    t.begin_episode();
+    bool ended = false;
+    while (!ended && c.steps < steps) {
+      const std::int64_t u0 = t.updates();
+      const long n0 = g_news.load(), m0 = g_mallocs.load();
+      ended = t.step();
+      c.news += g_news.load() - n0;
+      c.mallocs += g_mallocs.load() - m0;
+      ++c.steps;
+      c.updates += t.updates() - u0;
+    }
+    while (!ended) ended = t.step();
+    t.end_episode();
+  }
+  return c;
+}
+
+Config small(const char* preset) {
+  Config c = make_preset(preset, "CartPole-v0");
+  c.seed = 5;
+  c.episodes = 1000;
+  c.batch_size = 32;
+  c.memory_size = 5000;
+  c.hidden_layers = {16};
+  c.learning_starts = c.algorithm == Algorithm::dqn ? 40 : 0;
+  if (c.target_update_every > 1) c.target_update_every = 50;
+  return c;
+}
+
+void expect_no_allocations(const char* preset) {
+  Trainer t(small(preset));
+  const Counts c = count_allocations(t, 5, 1000);
+  EXPECT_EQ(c.steps, 1000);
+  EXPECT_EQ(c.updates, 1000) << "every counted step should have made an update";
+  EXPECT_EQ(c.news, 0) << preset << ": operator new calls in 1,000 steps";
+#ifdef FISHERKIT_COUNT_MALLOC
+  EXPECT_EQ(c.mallocs, 0) << preset << ": malloc/calloc/realloc calls in 1,000 steps";
+#endif
+}
+
+}  // namespace
+
+// The counters see what they should: a vector and an Eigen vector allocate.
+TEST(TrainerAllocations, TheCountersSeeAllocations) {
+  const long n0 = g_news.load(), m0 = g_mallocs.load();
+  {
+    std::vector<int> v(100);
+    Eigen::VectorXd e(100);
+    v[0] = 1;
+    e[0] = 1;
+    EXPECT_EQ(v[0] + e[0], 2);
+  }
+  EXPECT_GT(g_news.load() - n0, 0);
+#ifdef FISHERKIT_COUNT_MALLOC
+  EXPECT_GE(g_mallocs.load() - m0, 2);
+#else
+  (void)m0;
+#endif
+}
+
+TEST(TrainerAllocations, NgdqnMinresQlpStepsAllocateNothing) {
+  expect_no_allocations("ngdqn-minresqlp");
+}
+
+TEST(TrainerAllocations, NgdqnCgStepsAllocateNothing) {
+  expect_no_allocations("ngdqn-cg");
+}
+
+TEST(TrainerAllocations, DqnWithTargetNetworkStepsAllocateNothing) {
+  expect_no_allocations("dqn-target");
+}
