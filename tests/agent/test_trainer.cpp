@@ -283,8 +283,8 @@ TEST(Trainer, EpisodeRecordsAreConsistent) {
   EXPECT_FALSE(t.best_100().has_value());
 }
 
-// Without an observer the Krylov steppers reuse the TD loss's forward pass for F v; with one
-// they use the FisherOperator object. Both must give the same run, bit for bit.
+// Observing a run does not change it, bit for bit (the observer is handed the FisherOperator the
+// stepper solves with, on the TD loss's forward pass).
 TEST(Trainer, ObservingARunDoesNotChangeIt) {
   for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg"}) {
     Trainer plain(small(preset)), observed(small(preset));
