@@ -102,10 +102,10 @@ TEST_F(FisherSolve, MinresQlpLimitsAreOptionsRecordedInTheSummary) {
   EXPECT_THAT(summary, HasSubstr("\"maxxnorm\": 1e+20"));
   EXPECT_THAT(summary, HasSubstr("\"acondlim\": 1e+18"));
   EXPECT_THAT(summary, HasSubstr("\"trancond\": 1000000.0"));
-  // A limit small enough to bind is honoured: ||x*|| of this system is far above 1e-3.
-  const auto limited = run(args + " --solver minres-qlp --maxxnorm 1e-3");
+  // A limit small enough to bind is honoured: this system's condition estimate passes 2.
+  const auto limited = run(args + " --solver minres-qlp --acondlim 2");
   EXPECT_EQ(limited.exit_code, 1) << limited.err;
-  EXPECT_THAT(limited.err, HasSubstr("xnorm_limit"));
+  EXPECT_THAT(limited.err, HasSubstr("acond_limit"));
   fs::remove(path("x.mtx"));
   const auto cg = run(args + " --solver cg --maxxnorm 1e20");
   EXPECT_EQ(cg.exit_code, 2) << cg.err;
