@@ -75,9 +75,7 @@ RunOptions run_options_from(const nlohmann::json& j) {
   } catch (const std::invalid_argument& e) {
     throw BadInput(std::string("run.json: ") + e.what());
   }
-  const auto errors = fisherkit::solvers::range_errors(r);
-  if (!errors.empty()) throw BadInput("run.json: " + errors.front());
-  return r;
+  return r;  // ranges: check_run_options, in the words of the options that set them
 }
 
 void check_run_options(const RunOptions& run) {
