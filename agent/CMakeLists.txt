@@ -11,7 +11,8 @@ target_include_directories(fisherkit_agent PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(fisherkit_agent PUBLIC cxx_std_20)
 target_link_libraries(fisherkit_agent PUBLIC fisherkit::fisher fisherkit::solvers fisherkit::envs
-                                             nlohmann_json::nlohmann_json)
+                                             nlohmann_json::nlohmann_json
+                                      PRIVATE fisherkit::random)
 
 add_executable(ngdqn ${CMAKE_CURRENT_SOURCE_DIR}/tools/ngdqn.cpp)
 target_link_libraries(ngdqn PRIVATE fisherkit::agent CLI11::CLI11)

@@ -9,7 +9,7 @@ target_include_directories(fisherkit_envs PUBLIC
 target_compile_features(fisherkit_envs PUBLIC cxx_std_20)
 # Bit-for-bit agreement with Gym's float64 dynamics: no FMA contraction.
 target_compile_options(fisherkit_envs PRIVATE -ffp-contract=off)
-target_link_libraries(fisherkit_envs PRIVATE box2d::box2d)
+target_link_libraries(fisherkit_envs PRIVATE box2d::box2d fisherkit::random)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
   add_subdirectory(tools)

@@ -11,7 +11,7 @@ target_include_directories(fisherkit_fisher PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(fisherkit_fisher PUBLIC cxx_std_20)
-target_link_libraries(fisherkit_fisher PUBLIC fisherkit::solvers PRIVATE HDF5::HDF5)
+target_link_libraries(fisherkit_fisher PUBLIC fisherkit::solvers PRIVATE HDF5::HDF5 fisherkit::random)
 
 install(TARGETS fisherkit_fisher EXPORT fisherkitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

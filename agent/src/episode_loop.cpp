@@ -1,6 +1,7 @@
 #include "episode_loop.hpp"
 
 #include "fisherkit/agent/td_targets.hpp"
+#include "fisherkit/random/portable.hpp"
 
 #include <algorithm>
 #include <random>
@@ -64,9 +65,9 @@ EpisodeLoop::EpisodeLoop(Config config)
 }
 
 int EpisodeLoop::act() {
-  std::uniform_real_distribution<double> coin(0.0, 1.0);
-  if (coin(state_.explore_rng) < state_.epsilon.value())
-    return std::uniform_int_distribution<int>(0, actions_ - 1)(state_.explore_rng);
+  // The coin, then (exploring) the action: fisherkit::random's portable draws.
+  if (random::bernoulli(state_.explore_rng, state_.epsilon.value()))
+    return static_cast<int>(random::integer(state_.explore_rng, 0, actions_));
   state_row_.row(0) = s_.transpose();
   net_.forward(state_.theta, state_row_, act_ws_);
   Eigen::Index best_action = 0;

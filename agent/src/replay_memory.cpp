@@ -1,6 +1,7 @@
 #include "fisherkit/agent/replay_memory.hpp"
 
 #include "fisherkit/agent/binary_io.hpp"
+#include "fisherkit/random/portable.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -44,15 +45,14 @@ void ReplayMemory::sample_indices(int n, bool with_replacement, std::mt19937_64&
                                 " distinct transitions requested from " + std::to_string(size_));
   indices.resize(n);
   if (with_replacement) {
-    std::uniform_int_distribution<int> pick(0, size_ - 1);
-    for (int j = 0; j < n; ++j) indices[j] = pick(rng);
+    for (int j = 0; j < n; ++j) indices[j] = static_cast<int>(random::integer(rng, 0, size_));
     return;
   }
   // Floyd's algorithm: n distinct values from [0, size) in O(n²) comparisons and no O(size)
   // scratch.
   int filled = 0;
   for (int j = size_ - n; j < size_; ++j) {
-    const int t = std::uniform_int_distribution<int>(0, j)(rng);
+    const int t = static_cast<int>(random::integer(rng, 0, j + 1));
     const bool seen =
         std::find(indices.begin(), indices.begin() + filled, t) != indices.begin() + filled;
     indices[filled++] = seen ? j : t;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "fisherkit/random/portable.hpp"
+
 #include "env_checks.hpp"
 #include "python_square.hpp"
 
@@ -97,9 +99,9 @@ bool Acrobot::advance(State& s, int action) {
 
 std::vector<float> Acrobot::reset(std::optional<std::uint64_t> seed) {
   if (seed) engine_.seed(*seed);
-  std::uniform_real_distribution<double> uniform(-kResetBound, kResetBound);
   // Gym draws in float64 and stores the state as float32 (promoted back in the first step).
-  for (double& v : state_) v = static_cast<float>(uniform(engine_));
+  for (double& v : state_)
+    v = static_cast<float>(random::uniform(engine_, -kResetBound, kResetBound));
   elapsed_ = 0;
   running_ = true;
   std::vector<float> obs;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "fisherkit/random/portable.hpp"
+
 #include "env_checks.hpp"
 #include "python_square.hpp"
 
@@ -43,8 +45,7 @@ double CartPole::reward_threshold() const {
 
 std::vector<float> CartPole::reset(std::optional<std::uint64_t> seed) {
   if (seed) engine_.seed(*seed);
-  std::uniform_real_distribution<double> uniform(-kResetBound, kResetBound);
-  for (double& v : state_) v = uniform(engine_);
+  for (double& v : state_) v = random::uniform(engine_, -kResetBound, kResetBound);
   elapsed_ = 0;
   running_ = true;
   return {static_cast<float>(state_[0]), static_cast<float>(state_[1]),

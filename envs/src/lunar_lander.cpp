@@ -14,6 +14,7 @@
 #include <string>
 
 #include "env_checks.hpp"
+#include "fisherkit/random/portable.hpp"
 
 namespace fisherkit::envs {
 namespace {
@@ -115,17 +116,10 @@ struct LunarLander::Impl final : b2ContactListener {
     joints = {};
   }
 
-  // numpy's uniform(low, high) is low + (high - low)·random(); random() here is 53 bits of the
-  // engine, so the draws are reproducible whatever the standard library.
-  double uniform(double low, double high) {
-    const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53;
-    return low + (high - low) * u;
-  }
-  // numpy's integers(low, high): high excluded.
-  long integer(long low, long high) {
-    const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53;
-    return low + static_cast<long>(std::floor(u * static_cast<double>(high - low)));
-  }
+  // numpy's uniform(low, high) and integers(low, high) (high excluded) as fisherkit::random's
+  // portable mappings: the draws are reproducible whatever the standard library.
+  double uniform(double low, double high) { return random::uniform(engine, low, high); }
+  long integer(long low, long high) { return random::integer(engine, low, high); }
 
   void BeginContact(b2Contact* contact) override {
     const b2Body* a = contact->GetFixtureA()->GetBody();

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "fisherkit/envs/lunar_lander_heuristic.hpp"
+#include "fisherkit/random/portable.hpp"
 
 namespace fisherkit::envs::tools {
 namespace {
@@ -79,7 +80,7 @@ Policy random_policy(const Env& env, std::uint64_t seed, int steps) {
     const int n = env.num_actions();
     return limited(steps, [engine, n](const std::vector<float>&) {
       Action a;
-      a.discrete = std::uniform_int_distribution<int>(0, n - 1)(*engine);
+      a.discrete = static_cast<int>(random::integer(*engine, 0, n));
       return a;
     });
   }
@@ -88,7 +89,7 @@ Policy random_policy(const Env& env, std::uint64_t seed, int steps) {
   return limited(steps, [engine, b = *bounds](const std::vector<float>&) {
     Action a;
     for (std::size_t i = 0; i < b.low.size(); ++i) {
-      a.continuous.push_back(std::uniform_real_distribution<double>(b.low[i], b.high[i])(*engine));
+      a.continuous.push_back(random::uniform(*engine, b.low[i], b.high[i]));
     }
     return a;
   });

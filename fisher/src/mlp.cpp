@@ -2,6 +2,8 @@
 
 #include "gemm.hpp"
 
+#include "fisherkit/random/portable.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -86,9 +88,9 @@ Vector Mlp::init_params(std::mt19937_64& rng) const {
   Vector theta = Vector::Zero(num_params_);
   for (int l = 0; l < num_layers(); ++l) {
     const double limit = std::sqrt(6.0 / (fan_in(l) + fan_out(l)));
-    std::uniform_real_distribution<double> dist(-limit, limit);
     const Eigen::Index count = Eigen::Index(fan_out(l)) * fan_in(l);
-    for (Eigen::Index i = 0; i < count; ++i) theta[weight_offset(l) + i] = dist(rng);
+    for (Eigen::Index i = 0; i < count; ++i)
+      theta[weight_offset(l) + i] = random::uniform(rng, -limit, limit);
   }
   return theta;
 }

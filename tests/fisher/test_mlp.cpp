@@ -112,6 +112,17 @@ static_assert(!ForwardTakes<Matrix&&>);
 static_assert(!ForwardTakes<decltype(Matrix::Zero(2, 3))>);
 static_assert(!ForwardTakes<decltype(std::declval<const Matrix&>().topRows(2))>);
 
+// Glorot-uniform through fisherkit::random's portable uniform: the same θ with any standard library
+// (expected numbers from the definitions: std::mt19937_64 seeded 7, low + (high − low)·u).
+TEST(MlpInit, FirstWeightsArePinned) {
+  const Mlp net({{4, 64, 2}, Activation::tanh});
+  std::mt19937_64 rng(7);
+  const Vector theta = net.init_params(rng);
+  EXPECT_EQ(theta[0], 0x1.358246f7d53ccp-3);
+  EXPECT_EQ(theta[1], 0x1.1154b4ab79167p-2);
+  EXPECT_EQ(theta[2], -0x1.d17d4ea4ac19ap-3);
+}
+
 class MlpDerivatives : public ::testing::TestWithParam<NetworkCase> {
  protected:
   void SetUp() override {

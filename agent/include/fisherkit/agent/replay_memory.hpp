@@ -37,6 +37,7 @@ class ReplayMemory {
 
   /// Draws n indices uniformly from [0, size()): with replacement, independent draws (Baselines);
   /// without, n distinct indices (Floyd's algorithm; needs n ≤ size()). `indices` is resized.
+  /// One fisherkit::random::integer draw per index: the same indices with any standard library.
   void sample_indices(int n, bool with_replacement, std::mt19937_64& rng,
                       std::vector<int>& indices) const;
   /// Copies the transitions at `indices` into `batch`, reusing its storage when sizes match.

@@ -28,8 +28,8 @@ class Acrobot final : public Env {
   int max_episode_steps() const override { return 500; }
   double reward_threshold() const override { return -100.0; }
 
-  /// Every component ~ U(-0.1, 0.1) from the environment's std::mt19937_64, rounded to float32
-  /// as Gym does.
+  /// Every component ~ U(-0.1, 0.1) from the environment's std::mt19937_64 (fisherkit::random's
+  /// portable uniform), rounded to float32 as Gym does.
   std::vector<float> reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   StepResult step(int action) override;
   using Env::step_into;

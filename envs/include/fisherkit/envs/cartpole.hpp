@@ -29,7 +29,8 @@ class CartPole final : public Env {
   int max_episode_steps() const override;
   double reward_threshold() const override;
 
-  /// Every component ~ U(-0.05, 0.05) from the environment's std::mt19937_64.
+  /// Every component ~ U(-0.05, 0.05) from the environment's std::mt19937_64 (fisherkit::random's
+  /// portable uniform).
   std::vector<float> reset(std::optional<std::uint64_t> seed = std::nullopt) override;
   /// Action 0 pushes left (-10 N), 1 pushes right (+10 N).
   StepResult step(int action) override;

@@ -2,7 +2,8 @@
 // The Gym-style environment interface the agent trains on.
 // reset(seed) seeds the environment's own engine (as Gym's reset(seed=...) does); reset() without
 // a seed continues that engine. The numbers differ from numpy's generator: the engine is
-// std::mt19937_64, so only the distributions, not the draws, match Gym.
+// std::mt19937_64, so only the distributions, not the draws, match Gym. Every draw goes through
+// fisherkit::random's portable mappings: the same numbers with any standard library.
 
 #include <cstdint>
 #include <memory>

@@ -86,7 +86,8 @@ class Mlp {
     return offsets_[l] + Eigen::Index(fan_out(l)) * fan_in(l);
   }
 
-  /// Glorot-uniform weights (U(±√(6/(in+out)))), zero biases.
+  /// Glorot-uniform weights (U(±√(6/(in+out))), one fisherkit::random::uniform draw each, layer by
+  /// layer in θ's order: the same θ with any standard library), zero biases.
   Vector init_params(std::mt19937_64& rng) const;
 
   /// Q = net(S), caching the activations in ws (ws keeps a pointer to S: S must outlive the

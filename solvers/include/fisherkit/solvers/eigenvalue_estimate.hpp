@@ -5,6 +5,7 @@
 #include "fisherkit/solvers/linear_operator.hpp"
 #include "fisherkit/solvers/solve_result.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -25,11 +26,44 @@ struct EigenvalueEstimate {
 
 namespace detail {
 
+/// Standard normal draws by Marsaglia's polar method on the top 53 bits of each engine output.
+/// std::normal_distribution is not used because its numbers differ between standard libraries,
+/// so the estimators' start vectors (and bench_inversion's eigen.csv) would too. This is the same
+/// unit mapping as fisherkit::random's, written here because solvers depends on nothing of ours.
+class PortableNormal {
+ public:
+  explicit PortableNormal(std::mt19937_64& engine) : engine_(engine) {}
+
+  double operator()() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u = 0, v = 0, s = 0;
+    do {
+      u = 2 * unit() - 1;
+      v = 2 * unit() - 1;
+      s = u * u + v * v;
+    } while (s >= 1 || s == 0);
+    const double scale = std::sqrt(-2 * std::log(s) / s);
+    spare_ = v * scale;
+    has_spare_ = true;
+    return u * scale;
+  }
+
+ private:
+  double unit() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+
+  std::mt19937_64& engine_;
+  double spare_ = 0;
+  bool has_spare_ = false;
+};
+
 /// A standard-normal start vector drawn from the caller's engine, normalised.
 inline Vector random_unit_vector(Eigen::Index n, std::mt19937_64& engine) {
-  std::normal_distribution<double> normal;
+  PortableNormal normal(engine);
   Vector v(n);
-  for (auto& x : v) x = normal(engine);
+  for (auto& x : v) x = normal();
   const double norm = v.norm();
   if (norm > 0) v /= norm;
   return v;

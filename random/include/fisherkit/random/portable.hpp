@@ -1,0 +1,44 @@
+#pragma once
+// Portable draws from std::mt19937_64: the same numbers with every standard library.
+//
+// The standard specifies its engines bit for bit but not its distributions:
+// std::uniform_real_distribution and std::uniform_int_distribution turn one engine state into
+// different numbers with libstdc++ and libc++. Every draw of a fisherkit run — the environments'
+// resets and LunarLander's terrain and dispersion, the network's initialisation, ε-greedy, replay
+// sampling — goes through these mappings instead, so a seed means the same run with any library.
+// They are numpy's constructions (random(), uniform(low, high), integers(low, high)), one engine
+// call per draw; the numbers are not numpy's (the engine is not its PCG64).
+//
+// Header-only, with no dependency beyond the standard library: envs and fisher (and, through
+// fisher, agent) include it; solvers does not.
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+namespace fisherkit::random {
+
+using Engine = std::mt19937_64;
+
+/// u ∈ [0, 1) on the grid k·2⁻⁵³: the top 53 bits of one draw, times 2⁻⁵³ (exact).
+inline double unit(Engine& e) {
+  return static_cast<double>(e() >> 11) * 0x1.0p-53;
+}
+
+/// low + (high − low)·u from one draw: uniform on [low, high) (high itself only by rounding).
+inline double uniform(Engine& e, double low, double high) {
+  return low + (high - low) * unit(e);
+}
+
+/// low + ⌊u·(high − low)⌋ from one draw: an integer in [low, high), for high − low in [1, 2⁵³];
+/// exactly uniform when high − low is a power of two, within (high − low)·2⁻⁵³ of it otherwise.
+inline std::int64_t integer(Engine& e, std::int64_t low, std::int64_t high) {
+  return low + static_cast<std::int64_t>(std::floor(unit(e) * static_cast<double>(high - low)));
+}
+
+/// True with probability p (u < p): ε-greedy's coin.
+inline bool bernoulli(Engine& e, double p) {
+  return unit(e) < p;
+}
+
+}  // namespace fisherkit::random
