@@ -7,7 +7,8 @@
 // before that direction), rᵀM⁻¹r ≤ 0 with r ≠ 0 (M not SPD) or a non-finite step length with
 // Status::breakdown, NaN/Inf in b, x0 or an operator / preconditioner output with
 // Status::non_finite. Warm start: x0 is used as the first iterate; if ‖b − (A + dI) x0‖ ≤ rtol ‖b‖,
-// x0 is returned after 0 iterations. b = 0 returns x = 0 after 0 iterations (Status::zero_rhs).
+// x0 is returned after 0 iterations (without x0 that is x = 0, for rtol ≥ 1, with its own message).
+// b = 0 returns x = 0 after 0 iterations (Status::zero_rhs).
 // With `verify_at_exit` (default) ‖b − (A + dI) x‖ is recomputed directly at the end (one operator
 // application) into stats.true_residual_norm; the status is decided by the recurred residual.
 
@@ -96,7 +97,7 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
   double rnorm = std::sqrt(rr);
   st.rnorm = rnorm;
   if (opt.record_history) hist.push_back(rnorm);
-  if (detail::start_meets_rtol(rnorm, opt.rtol, bnorm, result, solve)) return;
+  if (detail::start_meets_rtol(rnorm, opt.rtol, bnorm, warm, result, solve)) return;
 
   double rho = rr;
   if (precond) {

@@ -148,6 +148,8 @@ inline constexpr const char* kOperatorNotFiniteAtExit =
     "operator output is not finite at the exit residual check";
 inline constexpr const char* kWarmStartSatisfies =
     "the warm start x0 already satisfies ||b - (A + dI) x0|| <= rtol ||b||";
+inline constexpr const char* kZeroSatisfies =
+    "x = 0 already satisfies ||b - (A + dI) x|| <= rtol ||b|| (rtol >= 1: b itself meets the test)";
 
 /// The prologue of every Krylov solve: sizes x, resets the statistics (keeping the history's
 /// storage, reserved for `maxit` + 1 entries when recorded) and the message, then ends the solve
@@ -208,15 +210,16 @@ double warm_start_residual(const Op& op, ConstVectorRef b, const Vector& x0, dou
   return shifted_residual(b, ax, x, d, r);
 }
 
-/// The test before the first iteration: when ‖r0‖ ≤ rtol ‖b‖ the solve ends with x as it is
-/// (x0) after 0 iterations, solved_eps when r0 = 0 and solved_rtol otherwise. Returns whether it
-/// ended.
-inline bool start_meets_rtol(double r0norm, double rtol, double bnorm, SolveResult& result,
-                             KrylovSolve& solve) {
+/// The test before the first iteration: when ‖r0‖ ≤ rtol ‖b‖ the solve ends with x as it is (x0,
+/// or 0 without a warm start, where r0 = b and the test holds for rtol ≥ 1) after 0 iterations,
+/// solved_eps when r0 = 0 and solved_rtol otherwise. Returns whether it ended.
+inline bool start_meets_rtol(double r0norm, double rtol, double bnorm, bool warm,
+                             SolveResult& result, KrylovSolve& solve) {
   if (!(r0norm <= rtol * bnorm)) return false;
   result.stats.true_residual_norm = r0norm;
   result.stats.xnorm = result.x.norm();
-  solve.finish(r0norm == 0 ? Status::solved_eps : Status::solved_rtol, kWarmStartSatisfies);
+  solve.finish(r0norm == 0 ? Status::solved_eps : Status::solved_rtol,
+               warm ? kWarmStartSatisfies : kZeroSatisfies);
   return true;
 }
 

@@ -584,7 +584,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     const double r0norm = std::sqrt(rr);
     st.rnorm = st.true_residual_norm = r0norm;
     if (opt.record_history) hist.push_back(r0norm);
-    if (detail::start_meets_rtol(r0norm, rtol, bnorm, result, solve)) return;
+    if (detail::start_meets_rtol(r0norm, rtol, bnorm, true, result, solve)) return;
   } else {
     x.setZero();
     ws.r2 = b;
