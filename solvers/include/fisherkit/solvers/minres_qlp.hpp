@@ -9,39 +9,56 @@
 // Stopping (all estimates are recurred, O(1) per iteration):
 //   relres  = ‖r_k‖ / (‖A‖ ‖x_k‖ + ‖b‖) ≤ rtol           → solved_rtol        (flag 1)
 //   relAres = ‖A r_{k−1}‖ / (‖A‖ ‖r_{k−1}‖) ≤ rtol        → least_squares_rtol (flag 2)
+//     and |ψ_k| ≤ rtol φ_k (see the minimum-length choice below)
 //   the same with rtol = eps                              → solved_eps / least_squares_eps (3, 4)
 //   ‖A‖ ‖x‖ eps ≥ ‖b‖ (x is an eigenvector)                → eigenvector        (flag 5)
 //   ‖x‖ ≥ maxxnorm, Acond ≥ acondlim, k = maxit            → xnorm_limit, acond_limit,
-//   max_iterations |γ_k| ≤ eps ‖A‖ (T_k numerically singular)             → singular (flag 9)
+//                                                            max_iterations
+//   T_k numerically singular: |γ_k| ≤ 10 √n eps ‖A‖, or the end of the Krylov space (β_{k+1} ≤
+//   √eps ‖A‖) with |γ_k| ≤ 2 β_{k+1}                       → singular           (flag 9)
 //   looks LS, |γ_k| ≤ √eps ‖A‖ and relAres rising (attainable accuracy reached)  → singular
 // where ‖A‖, ‖x‖ and Acond are the method's estimates and, with a preconditioner M, norms of r are
 // M⁻¹-norms. On the LS, Acond and (LS-like) xnorm exits the reference "backs up": the iteration
-// count and the rnorm / Acond estimates are those of the previous iterate, and the new component
-// u_k is dropped, so x stays the minimum-length iterate. With `verify_at_exit` (default) r = b − (A
-// + dI) x and (A + dI) r are computed directly at the end (two operator applications, as the SOL
-// codes do); when the loop ended on acond_limit, singular, max_iterations or an exhausted Lanczos
-// process (β_{k+1} ≤ eps ‖A‖) and these direct residuals pass the relres or relAres test, the
-// status says so (solved_rtol / least_squares_rtol).
+// count and the rnorm / Acond estimates are those of the previous iterate. With `verify_at_exit`
+// (default) r = b − (A + dI) x and (A + dI) r are computed directly at the end (two operator
+// applications, as the SOL codes do); when the loop ended on acond_limit, singular,
+// max_iterations or an exhausted Lanczos process (β_{k+1} ≤ eps ‖A‖) and these direct residuals
+// pass the relres test, the relAres test, or ‖(A + dI) r‖ ≤ 10 √n eps ‖A‖ (‖A‖ ‖x‖ + ‖b‖) (the
+// normal equations hold to rounding: attainable where relAres ≤ rtol is not, when ‖r‖ is small),
+// the status says so (solved_rtol, least_squares_rtol, least_squares_eps).
 //
-// Inconsistent singular systems and a tight rtol (deviation from the SOL codes). Once the Ritz
-// value of T_k nearest the null space has converged (|γ_k| ≲ 1e-8 ‖A‖), the untruncated MINRES /
-// QLP iterate carries a component of size ~τ_k/γ_k along the near-null direction, and rounding
-// amplified by 1/|γ_k| makes the lagged relAres and the range error of x grow about as fast as
-// γ_k falls. relAres therefore bottoms out (≈ 5e-9 on a 40 × 40 test with 5 null eigenvalues), so
-// the LS test cannot fire for rtol below that; the reference then runs on until ‖x‖ reaches
-// maxxnorm and returns x 1e-6..1e-5 off pinv(A) b. Here the loop stops at the turn of relAres
-// when the system looks like least squares and T_k is near singular: the new component is
-// dropped (u_k = 0, backing up as on the other LS exits) and the status is Status::singular —
-// rtol was not met — with x the minimum-length solution to the attainable accuracy (null-space
-// part at rounding level, range part a few 1e-8 off pinv(A) b in the tests). The direct check at
-// exit upgrades it to least_squares_rtol when ‖(A + dI) r‖ does meet rtol. A truncated
-// continuation (keep dropping u_k, iterate on) does not recover the accuracy: the earlier
-// components of u are already polluted, so it is not used.
+// The minimum-length choice (singular systems). In QLP form x_k = W_k u with orthonormal W_k, and
+// only the last components of u are still open; whatever null-space content the iterate has is
+// carried by the last one, u_k = ψ_k / γ_k, where ψ_k is the component of the rotated residual
+// that u_k cancels (without u_k the residual is ‖(ψ_k, φ_k)‖ instead of φ_k). Each iteration
+// leaves u_k out of x_k — x_k = x_{k−2} + u_{k−1} w_{k−1}, the minimum-length candidate — when
+// T_k is numerically singular (the flag-9 tests above: u_k would be a step of order 1/γ_k along a
+// null vector of A), or when u_k buys no residual along a near-null direction: |γ_k| ≤ √eps ‖A‖
+// and |ψ_k| ≤ φ_k. Later iterations recompute that component as u_{k−1}, so nothing is lost; a
+// dropped step forces the QLP form from then on. The least-squares exits need u_k left out and
+// |ψ_k| ≤ rtol φ_k, so x is the minimum-length candidate and its residual that of the full
+// iterate to rtol; an LS test met by the full iterate alone (possible while its null-space
+// content is still large) does not stop the solve. A least-squares status from the direct check
+// at exit requires that x is the minimum-length candidate, or that the last direction is not
+// near-null. (The reference keeps u_k on every exit but flag 9, and on an exhausted Krylov space
+// a |γ_k| just above eps ‖A‖ — γ_k is then no smaller than β_{k+1} — made it step ~1e15 along
+// the null vector; Krylov.jl likewise leaves τ_k w_k out on its inconsistent exits.)
+//
+// Inconsistent singular systems and a tight rtol. Once the Ritz value of T_k nearest the null
+// space has converged (|γ_k| ≲ 1e-8 ‖A‖), rounding amplified by 1/|γ_k| makes the lagged relAres
+// grow again, so for rtol below the attainable value (≈ 5e-9 on a 40 × 40 test with 5 null
+// eigenvalues) the LS test cannot fire. The loop then stops at the turn of relAres when the system
+// looks like least squares and |γ_k| ≤ √eps ‖A‖: the status is Status::singular — rtol was not
+// met — with x the minimum-length candidate to the attainable accuracy (a few 1e-8 off pinv(A) b
+// in the tests), upgraded by the direct check at exit when it passes.
 //
 // Warm start: with x0 the solver iterates on the correction system (A + dI) Δ = b − (A + dI) x0 and
 // returns x = x0 + Δ. The tolerance stays relative to ‖b‖ (not to ‖b − (A + dI) x0‖): relres uses
 // ‖A‖ ‖Δ‖ + ‖b‖ in its denominator, and if ‖b − (A + dI) x0‖ ≤ rtol ‖b‖ already, x0 is returned
-// after 0 iterations. b = 0 returns x = 0 (even with x0) after 0 iterations.
+// after 0 iterations. b = 0 returns x = 0 (even with x0) after 0 iterations. On a singular system
+// x0's null-space part stays in x (Δ is the minimum-length correction), so x is the
+// minimum-length solution only when x0 has none. Likewise with a preconditioner M = CCᵀ the
+// length minimised is that of the preconditioned unknown.
 
 #include "fisherkit/solvers/detail/vector_kernels.hpp"
 #include "fisherkit/solvers/krylov_common.hpp"
@@ -135,8 +152,9 @@ struct QlpState {
         rnorml(rnorm) {}
 
   double rhs_norm;  // ‖b‖ in the norm of the residuals (M⁻¹-norm with a preconditioner)
-  int itn = 0;      // k
-  int qlpiter = 0;  // QLP iterations so far (the switch from MINRES is one-way)
+  double gamma_floor = 0;  // |γ_k| / ‖A‖ at or below which T_k is numerically singular
+  int itn = 0;             // k
+  int qlpiter = 0;         // QLP iterations so far (the switch from MINRES is one-way)
 
   // Lanczos: β_{k−1} (betal), β_k (beta), β_{k+1} (betan), α_k (alfa); ‖(β_k, α_k, β_{k+1})‖.
   double beta = 0, betan, betal = 0, alfa = 0, pnorm = 0;
@@ -154,6 +172,9 @@ struct QlpState {
   double eta = 0, etal = 0, etal2 = 0, vepln = 0, veplnl = 0, veplnl2 = 0;
   // The last components of u (L_k u = t): u_k, u_{k−1}, …, u_{k−4}.
   double u = 0, ul = 0, ul2 = 0, ul3 = 0, ul4 = 0;
+  // ψ_k = γ_k u_k (the residual component u_k cancels) and whether u_k is left out of x_k.
+  double psi = 0;
+  bool dropped = false;
   // Norm estimates: ‖x_k‖, ‖x_{k−2}‖ (xl2norm), ‖A‖, cond(A), min |diag(L)| (gmin, gminl).
   double xnorm = 0, xl2norm = 0, anorm = 0, acond = 1, gmin = 0, gminl = 0;
   double rnorm, relres, relresl = 0, relAresl = 0;
@@ -276,9 +297,12 @@ inline void right_reflections(QlpState& s) {
 }
 
 /// Forward substitution L_k u = t for u_{k−2} and u_{k−1} (final) and u_k (minresQLP.m "Update
-/// xnorm"), with the guards that drop u_k: T_k numerically singular (|γ_k| at rounding level,
-/// flag 9), ‖x‖ past maxxnorm on a least-squares-like problem (flag 6), or relAres turned upward
-/// on a least-squares problem (see the header). Then ‖x_{k−2}‖ and ‖x_k‖. Returns the flag.
+/// xnorm"), then the choice of the iterate: u_k is dropped (x_k = x_{k−2} + u_{k−1} w_{k−1}, the
+/// minimum-length candidate) when T_k is numerically singular, when ‖x‖ would pass maxxnorm on a
+/// least-squares-like problem (flag 6), when relAres turned upward on a least-squares problem
+/// (see the header), or when u_k buys no residual along a near-null direction (see below). Then
+/// ‖x_{k−2}‖ and ‖x_k‖. Returns the flag of a stop decided here (singular, xnorm, ls_stalled) or
+/// running.
 inline QlpStop solve_last_components(QlpState& s, double maxxnorm) {
   QlpStop flag = QlpStop::running;
   s.ul4 = s.ul3;
@@ -291,24 +315,47 @@ inline QlpStop solve_last_components(QlpState& s, double maxxnorm) {
   // shrinks exactly when a near-null component makes x explode, hiding the LS character).
   s.likels = s.relAresl < s.rnorm / s.rhs_norm;
   // A diagonal of L at rounding level relative to ‖A‖ means T_k is numerically singular: drop
-  // the component (scale-invariant form of the reference's |γ| > eps test).
-  const double gama_floor = kEps * std::max(s.anorm, s.pnorm);
+  // the component and stop (the reference's |γ_k| ≤ eps test, scale-invariant and with the
+  // rounding of the Lanczos process in it: 10 √n eps ‖A‖; a u_k computed across such a γ_k is
+  // at least 1e-3 wrong relative to ‖b‖ / ‖A‖).
+  const double gama_floor = s.gamma_floor * std::max(s.anorm, s.pnorm);
+  const double anorm_now = std::max({s.anorm, s.pnorm, std::abs(s.gama)});
+  const double abs_gama = std::abs(s.gama);
+  // ψ_k = γ_k u_k, the k-th component of Q_k(β₁e₁ − T_{k+1,k} y) that u_k cancels: without u_k
+  // the residual is ‖(ψ_k, φ_k)‖ instead of φ_k (both exact in exact arithmetic).
+  s.psi = s.tau - s.eta * s.ul2 - s.vepln * s.ul;
+  // The end of the Krylov space on a singular T_k (Lanczos breakdown, F90 istop 1, with T_k
+  // singular to within it): β_{k+1} is tiny and γ_k, whose square is γ̄_k² + β_{k+1}² before the
+  // right reflections, is no larger than β_{k+1} allows — γ̄_k ≈ 0. u_k = ψ_k / γ_k would then be
+  // a step of size ~1/β_{k+1} along a null vector of A; drop it (the reference's flag 9 at the
+  // breakdown's own rounding level instead of eps ‖A‖).
+  const bool ended_singular = s.betan <= std::sqrt(kEps) * anorm_now && abs_gama <= 2 * s.betan;
   // On a least-squares problem the lagged relAres (its value for this step is known already)
   // falls until T_k's near-null Ritz value has converged; from then on rounding, amplified by
-  // 1/|γ_k|, makes it and the error of x grow each step (see the header). Stop at the turn.
-  const double anorm_now = std::max({s.anorm, s.pnorm, std::abs(s.gama)});
+  // 1/|γ_k|, makes it grow each step (see the header). Stop at the turn.
   const double ls_turn_gamma = std::sqrt(kEps);
   const bool ls_turned = s.likels && s.itn > 2 &&
                          std::hypot(s.gbar, s.dltan) / anorm_now > s.relAresl &&
-                         std::abs(s.gama) <= ls_turn_gamma * anorm_now;
+                         abs_gama <= ls_turn_gamma * anorm_now;
+  s.dropped = true;
   if (ls_turned) {
     s.u = 0;
     flag = QlpStop::ls_stalled;
-  } else if (std::abs(s.gama) > gama_floor && xnorm_tmp < maxxnorm) {
-    s.u = (s.tau - s.eta * s.ul2 - s.vepln * s.ul) / s.gama;
+  } else if (ended_singular) {
+    s.u = 0;
+    flag = QlpStop::singular;
+  } else if (abs_gama > gama_floor && xnorm_tmp < maxxnorm) {
+    s.u = s.psi / s.gama;
     if (std::hypot(xnorm_tmp, s.u) > maxxnorm && s.likels) {
       s.u = 0;
       flag = QlpStop::xnorm;
+    } else {
+      // The minimum-length choice: along a near-null direction of T_k (|γ_k| ≤ √eps ‖A‖, where
+      // u_k would be a long step along a Ritz vector of a zero eigenvalue) a component that
+      // removes no more of the residual than φ_k (|ψ_k| ≤ φ_k) only lengthens x: leave it out
+      // of this iterate. Later iterations recompute it as u_{k−1}.
+      s.dropped = abs_gama <= ls_turn_gamma * anorm_now && std::abs(s.psi) <= s.phi;
+      if (s.dropped) s.u = 0;
     }
   } else {
     s.u = 0;
@@ -437,7 +484,7 @@ inline void next_right_reflection(QlpState& s) {
 /// |γ| seen, min |γ| over diag(L_k) and Acond = ‖A‖ / min |γ|; ‖r_k‖ = φ_k (kept when T_k is
 /// singular), relres_k = ‖r_k‖ / (‖A‖ ‖x_k‖ + ‖b‖), the lagged ‖A r_{k−1}‖ = ‖r_{k−1}‖ ‖(γ̄_k,
 /// δ̄_{k+1})‖ and relAres_{k−1} = ‖(γ̄_k, δ̄_{k+1})‖ / ‖A‖.
-inline void estimate_norms(QlpState& s, QlpStop flag) {
+inline void estimate_norms(QlpState& s) {
   const double abs_gama = std::abs(s.gama);
   s.anorm = std::max({s.anorm, s.pnorm, s.gamal, abs_gama});
   if (s.itn == 1) {
@@ -452,7 +499,7 @@ inline void estimate_norms(QlpState& s, QlpStop flag) {
   s.acond = s.gmin > 0 ? s.anorm / s.gmin : std::numeric_limits<double>::infinity();
   s.rnorml = s.rnorm;
   s.relresl = s.relres;
-  if (flag != QlpStop::singular) s.rnorm = s.phi;
+  s.rnorm = s.dropped ? std::hypot(s.phi, s.psi) : s.phi;
   s.relres = s.rnorm / (s.anorm * s.xnorm + s.rhs_norm);
   const double rootl = std::hypot(s.gbar, s.dltan);
   s.arnorml = s.rnorml * rootl;
@@ -469,9 +516,10 @@ inline QlpStop stopping_tests(const QlpState& s, QlpStop flag, int maxit, double
     if (s.acond >= opt.acondlim) flag = QlpStop::acond;
     if (s.xnorm >= opt.maxxnorm) flag = QlpStop::xnorm;
     if (s.anorm * s.xnorm * kEps >= beta1) flag = QlpStop::eigenvector;
-    if (1 + s.relAresl <= 1) flag = QlpStop::ls_eps;
+    if (1 + s.relAresl <= 1 && s.dropped && std::abs(s.psi) <= kEps * s.phi) flag = QlpStop::ls_eps;
     if (1 + s.relres <= 1) flag = QlpStop::solved_eps;
-    if (s.relAresl <= rtol) flag = QlpStop::ls_rtol;
+    if (s.relAresl <= rtol && s.dropped && std::abs(s.psi) <= std::max(rtol, kEps) * s.phi)
+      flag = QlpStop::ls_rtol;
     if (s.relres <= rtol) flag = QlpStop::solved_rtol;
   }
   return flag;
@@ -519,7 +567,9 @@ inline std::pair<Status, const char*> qlp_status(QlpStop flag, bool verify_at_ex
       return {status_of(KrylovStop::max_iterations),
               message_of(KrylovStop::max_iterations, 0, unused)};
     case QlpStop::singular:
-      return {Status::singular, "the system appears exactly singular (|gamma_k| <= eps ||A||)"};
+      return {Status::singular,
+              "the system appears exactly singular (|gamma_k| at rounding level or below "
+              "beta_{k+1} at the end of the Krylov space)"};
     case QlpStop::ls_stalled:
       return {Status::singular,
               "singular LS problem: relAres stalled above rtol; x is min-length to attainable "
@@ -615,6 +665,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
 
   // ---- the iterations ---------------------------------------------------------------------------
   detail::QlpState s(beta1, rhs_norm);
+  s.gamma_floor = 10 * std::sqrt(static_cast<double>(n)) * detail::kEps;
   QlpStop flag = QlpStop::running;
   while (flag == QlpStop::running) {
     ++s.itn;
@@ -632,7 +683,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     // Update w and x; the next Lanczos vector v_{k+1} is formed in the same pass.
     const double inv_betan = s.betan > 0 ? 1.0 / s.betan : 0.0;
     const double* src = precond ? ws.z.data() : ws.r2.data();
-    if (s.acond < opt.trancond && flag == QlpStop::running && s.qlpiter == 0) {
+    if (s.acond < opt.trancond && flag == QlpStop::running && !s.dropped && s.qlpiter == 0) {
       detail::minres_update(ws, x, src, inv_betan, opt.maxxnorm, s, flag);
     } else {
       ++s.qlpiter;
@@ -641,7 +692,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     }
 
     detail::next_right_reflection(s);
-    detail::estimate_norms(s, flag);
+    detail::estimate_norms(s);
     flag = detail::stopping_tests(s, flag, maxit, rtol, beta1, opt);
     if (!detail::back_up(s, flag) && opt.record_history) hist.push_back(s.rnorm);
 
@@ -688,6 +739,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
   }
 
   double relres_true = -1, relares_true = -1;
+  bool ls_eps_true = false;
   if (opt.verify_at_exit) {
     Vector& r = ws.y;
     Vector& ar = ws.r1;
@@ -708,11 +760,18 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     relares_true = st.true_residual_norm > 0 && s.anorm > 0
                        ? st.arnorm / (s.anorm * st.true_residual_norm)
                        : 0.0;
+    // (A + dI) r at the rounding level of computing it from x: the normal equations hold to
+    // machine precision (the least-squares counterpart of relres ≤ eps; attainable where relAres
+    // ≤ rtol is not, when r is small because b is almost in the range).
+    ls_eps_true = st.arnorm <= s.gamma_floor * s.anorm * (s.anorm * st.xnorm + bnorm);
   } else {
     st.xnorm = x.norm();
   }
 
   auto [status, text] = detail::qlp_status(flag, opt.verify_at_exit);
+  // A least-squares status needs x to be the minimum-length candidate: u_k was left out, or the
+  // last direction is not near-null (then x has no long component along a null vector).
+  const bool min_length = s.dropped || std::abs(s.gama) > std::sqrt(detail::kEps) * s.anorm;
   if (opt.verify_at_exit && detail::upgradable(flag)) {
     if (relres_true <= rtol) {
       status = Status::solved_rtol;
@@ -721,10 +780,17 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
                     "exit; the loop stopped on %s)",
                     text);
       text = msg;
-    } else if (relares_true <= rtol) {
+    } else if (min_length && relares_true <= rtol) {
       status = Status::least_squares_rtol;
       std::snprintf(msg, sizeof msg,
                     "minimum-length least-squares solution, given rtol (direct ||(A + dI) r|| "
+                    "check at exit; the loop stopped on %s)",
+                    text);
+      text = msg;
+    } else if (min_length && ls_eps_true) {
+      status = Status::least_squares_eps;
+      std::snprintf(msg, sizeof msg,
+                    "minimum-length least-squares solution, given eps (direct ||(A + dI) r|| "
                     "check at exit; the loop stopped on %s)",
                     text);
       text = msg;
