@@ -195,7 +195,10 @@ TEST(MinresQlp, SpdWithConditionNumber1e8) {
 TEST(MinresQlp, SolutionLargerThanMaxxnormStopsOnTheLimit) {
   const Vector lam = Eigen::pow(10.0, Vector::LinSpaced(50, 0.0, -8.0).array()).matrix();
   const Matrix a = symmetric_with_spectrum(lam, 41);
-  const SolveResult r = minres_qlp(make_operator(a), 1e3 * random_vector(50, 43));  // ‖x*‖ ~ 1e10
+  MinresQlpOptions opt;
+  opt.maxxnorm = 1e7;  // the SOL default; ours is off (issue 10)
+  const SolveResult r =
+      minres_qlp(make_operator(a), 1e3 * random_vector(50, 43), opt);  // ‖x*‖ ~ 1e10
   EXPECT_EQ(r.status, Status::xnorm_limit) << r.message;
   EXPECT_FALSE(r.ok());
   EXPECT_LE(r.x.norm(), 1e7 * 1.01);

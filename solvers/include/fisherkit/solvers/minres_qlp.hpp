@@ -13,7 +13,8 @@
 //   the same with rtol = eps                              → solved_eps / least_squares_eps (3, 4)
 //   ‖A‖ ‖x‖ eps ≥ ‖b‖ (x is an eigenvector)                → eigenvector        (flag 5)
 //   ‖x‖ ≥ maxxnorm, Acond ≥ acondlim, k = maxit            → xnorm_limit, acond_limit,
-//                                                            max_iterations
+//                                                            max_iterations (both limits are off
+//                                                            by default)
 //   T_k numerically singular: |γ_k| ≤ 10 √n eps ‖A‖, or the end of the Krylov space (β_{k+1} ≤
 //   √eps ‖A‖) with |γ_k| ≤ 2 β_{k+1}                       → singular           (flag 9)
 //   looks LS, |γ_k| ≤ √eps ‖A‖ and relAres rising (attainable accuracy reached)  → singular
@@ -84,10 +85,14 @@ struct MinresQlpOptions {
   double rtol = 1e-10;
   /// Iteration cap; default 4 n (the SOL default). Must be positive.
   std::optional<int> maxit;
-  /// Stop when the ‖x‖ estimate reaches this bound (SOL default 1e7).
-  double maxxnorm = 1e7;
-  /// Stop when the condition estimate reaches this bound (SOL default 1e15).
-  double acondlim = 1e15;
+  /// Stop when the ‖x‖ estimate reaches this bound. Off by default (+∞; the SOL codes use 1e7):
+  /// the solution of a well-posed system can be that long, and on singular systems the iterate
+  /// never takes the long step along a null vector that the bound used to catch.
+  double maxxnorm = std::numeric_limits<double>::infinity();
+  /// Stop when the condition estimate reaches this bound. Off by default (+∞; the SOL codes use
+  /// 1e15): on a singular system the estimate grows without bound while x converges to the
+  /// minimum-length solution.
+  double acondlim = std::numeric_limits<double>::infinity();
   /// Switch from MINRES to QLP iterations once Acond ≥ trancond (SOL default 1e7). 1: QLP from the
   /// start; ≥ acondlim: pure MINRES (slightly cheaper per iteration).
   double trancond = 1e7;
