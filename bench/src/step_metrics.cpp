@@ -39,4 +39,17 @@ double relative_residual(const Eigen::Ref<const Eigen::MatrixXd>& fisher, double
   return gn > 0 ? r.norm() / gn : r.norm();
 }
 
+double relative_residual_of_product(const Eigen::Ref<const Eigen::VectorXd>& fx, double damping,
+                                    const Eigen::Ref<const Eigen::VectorXd>& x,
+                                    const Eigen::Ref<const Eigen::VectorXd>& g) {
+  if (fx.size() != x.size() || x.size() != g.size()) {
+    throw std::invalid_argument("relative_residual: F x has " + std::to_string(fx.size()) +
+                                " entries, x " + std::to_string(x.size()) + " and g " +
+                                std::to_string(g.size()));
+  }
+  const Eigen::VectorXd r = g - fx - damping * x;
+  const double gn = g.norm();
+  return gn > 0 ? r.norm() / gn : r.norm();
+}
+
 }  // namespace fisherkit::bench

@@ -17,4 +17,9 @@ double relative_residual(const Eigen::Ref<const Eigen::MatrixXd>& fisher, double
                          const Eigen::Ref<const Eigen::VectorXd>& x,
                          const Eigen::Ref<const Eigen::VectorXd>& g);
 
+/// The same from the product F x, for an F that is never formed.
+double relative_residual_of_product(const Eigen::Ref<const Eigen::VectorXd>& fx, double damping,
+                                    const Eigen::Ref<const Eigen::VectorXd>& x,
+                                    const Eigen::Ref<const Eigen::VectorXd>& g);
+
 }  // namespace fisherkit::bench
