@@ -25,6 +25,8 @@ std::string percent(const Json& value) {
 void flatten(const Json& j, const std::string& prefix, std::string& out) {
   if (j.is_object()) {
     for (const auto& [key, value] : j.items()) {
+      // The plan gets its own section below the methods' table.
+      if (prefix.empty() && (key == "method_schedule" || key == "cross_check")) continue;
       flatten(value, prefix.empty() ? key : prefix + "." + key, out);
     }
     return;
@@ -70,6 +72,39 @@ std::string inversion_markdown(const Json& summary) {
           cell(m["relative_residual"]) + " | " + cell(m["iterations"]) + " | " +
           cell(m["operator_applications"]) + " | " + cell(m["seconds"], 1e3) + " | " + ratio_text +
           " |\n";
+  }
+  if (summary.contains("method_schedule") && summary["method_schedule"].is_object()) {
+    std::string thinned;
+    for (const auto& [method, plan] : summary["method_schedule"].items()) {
+      if (!plan.is_object() || plan.value("every", 1) == 1) continue;
+      thinned += "- `" + method + "`: " + plan.value("schedule", std::string("?")) + " — " +
+                 plan.value("reason", std::string("no reason given")) + "\n";
+    }
+    const Json cc = summary.value("cross_check", Json::object());
+    if (cc.is_object() && cc.value("every", 1) > 1) {
+      thinned +=
+          "- the p × p cross-check of the exact step: " + cc.value("schedule", std::string("?")) +
+          " — " + cc.value("reason", std::string("no reason given")) + "\n";
+    }
+    if (!thinned.empty()) md += "\nNot run at every compared update:\n\n" + thinned;
+  }
+  if (summary.contains("reference_cross_check")) {
+    const auto& cc = summary["reference_cross_check"];
+    const std::size_t checked = cc["updates_checked"].get<std::size_t>();
+    if (checked > 0) {
+      md += "\nCross-check of the exact step against the p × p eigendecomposition of F on " +
+            std::to_string(checked) + " updates: relative step difference median " +
+            format_short(number_of(cc["step_difference"]["median"])) + ", max " +
+            format_short(number_of(cc["step_difference"]["max"])) +
+            "; λmax relative difference median " +
+            format_short(number_of(cc["lambda_max_relative_difference"]["median"])) + ", max " +
+            format_short(number_of(cc["lambda_max_relative_difference"]["max"])) + ".\n";
+    }
+  }
+  if (summary.contains("cross_check") && summary["cross_check"].is_object() &&
+      !summary["cross_check"].value("enabled", true)) {
+    md += "\nNo p × p cross-check of the exact step: " +
+          summary["cross_check"].value("reason", std::string("no reason given")) + ".\n";
   }
   md += "\n| Quantity | median [Q1, Q3] | min | max |\n|---|---|---|---|\n";
   const auto quantity = [&](const char* name, const Json& s) {

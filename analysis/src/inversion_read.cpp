@@ -53,6 +53,7 @@ InversionData read_inversion(const std::filesystem::path& folder) {
   const std::size_t c_iterations = per_update.column("iterations");
   const std::size_t c_ops = per_update.column("operator_applications");
   const std::size_t c_seconds = per_update.column("seconds");
+  const bool has_cc_angle = per_update.has_column("angle_to_cross_check");
   for (std::size_t r = 0; r < per_update.rows(); ++r) {
     UpdateRow row;
     row.update = per_update.integer(r, c_update);
@@ -68,6 +69,8 @@ InversionData read_inversion(const std::filesystem::path& folder) {
     row.iterations = per_update.number(r, c_iterations);
     row.operator_applications = per_update.number(r, c_ops);
     row.seconds = per_update.number(r, c_seconds);
+    if (has_cc_angle)
+      row.angle_to_cross_check = per_update.number(r, per_update.column("angle_to_cross_check"));
     data.per_update.push_back(std::move(row));
   }
 
@@ -86,6 +89,8 @@ InversionData read_inversion(const std::filesystem::path& folder) {
   const std::size_t e_lanczos_ops = eigen.column("lanczos_operator_applications");
   const std::size_t e_paper_ops = eigen.column("paper_operator_applications");
   const std::size_t e_step = eigen.column("exact_step_norm");
+  const bool has_cc =
+      eigen.has_column("lambda_max_cross_check") && eigen.has_column("cross_check_step_difference");
   std::map<std::int64_t, std::size_t> seen;
   for (std::size_t r = 0; r < eigen.rows(); ++r) {
     EigenRow row;
@@ -104,8 +109,15 @@ InversionData read_inversion(const std::filesystem::path& folder) {
     row.lanczos_operator_applications = eigen.number(r, e_lanczos_ops);
     row.paper_operator_applications = eigen.number(r, e_paper_ops);
     row.exact_step_norm = eigen.number(r, e_step);
+    if (has_cc) {
+      row.lambda_max_cross_check = eigen.number(r, eigen.column("lambda_max_cross_check"));
+      row.cross_check_step_difference =
+          eigen.number(r, eigen.column("cross_check_step_difference"));
+    }
     data.eigen.push_back(row);
   }
+
+  data.has_cross_check = has_cc_angle && has_cc;
 
   const auto run_json = folder / "run.json";
   if (std::filesystem::exists(run_json, ec)) {

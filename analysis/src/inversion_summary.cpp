@@ -69,7 +69,8 @@ Json inversion_summary(const InversionData& data) {
 
   Json per_method = Json::object();
   for (const auto& method : methods) {
-    std::vector<double> norm, angle, residual, iterations, ops, seconds, norm_ratio, time_ratio;
+    std::vector<double> norm, angle, residual, iterations, ops, seconds, norm_ratio, time_ratio,
+        angle_cc;
     for (const auto& row : data.per_update) {
       if (row.method != method) continue;
       norm.push_back(row.step_norm);
@@ -78,6 +79,7 @@ Json inversion_summary(const InversionData& data) {
       iterations.push_back(row.iterations);
       ops.push_back(row.operator_applications);
       seconds.push_back(row.seconds);
+      angle_cc.push_back(row.angle_to_cross_check);
       if (const auto e = eigen_by_update.find(row.update); e != eigen_by_update.end()) {
         const double exact = e->second->exact_step_norm;
         norm_ratio.push_back(exact > 0.0 ? row.step_norm / exact : std::nan(""));
@@ -95,6 +97,7 @@ Json inversion_summary(const InversionData& data) {
     m["operator_applications"] = to_json(describe(ops));
     m["seconds"] = to_json(describe(seconds));
     m["step_norm_ratio_to_exact"] = to_json(describe(norm_ratio));
+    if (data.has_cross_check) m["angle_to_cross_check"] = to_json(describe(angle_cc));
     const double median_seconds = describe(seconds).median;
     const bool have_gj = std::isfinite(gauss_jordan_median) && gauss_jordan_median > 0.0;
     // The headline ratio compares medians, as "CG's time vs Gauss-Jordan's"; the per-update
@@ -107,6 +110,29 @@ Json inversion_summary(const InversionData& data) {
     per_method[method] = std::move(m);
   }
   summary["methods"] = std::move(per_method);
+
+  // Which methods bench_inversion did not run at every compared update, in its words.
+  if (data.run.is_object() && data.run.contains("method_schedule")) {
+    summary["method_schedule"] = data.run["method_schedule"];
+  }
+  if (data.run.is_object() && data.run.contains("cross_check")) {
+    summary["cross_check"] = data.run["cross_check"];
+  }
+  if (data.has_cross_check) {
+    std::vector<double> step_difference, lambda_difference;
+    std::size_t checked = 0;
+    for (const auto& row : data.eigen) {
+      if (!std::isfinite(row.cross_check_step_difference)) continue;
+      ++checked;
+      step_difference.push_back(row.cross_check_step_difference);
+      lambda_difference.push_back(relative_error(row.lambda_max_exact, row.lambda_max_cross_check));
+    }
+    Json cc;
+    cc["updates_checked"] = checked;
+    cc["step_difference"] = to_json(describe(step_difference));
+    cc["lambda_max_relative_difference"] = to_json(describe(lambda_difference));
+    summary["reference_cross_check"] = std::move(cc);
+  }
 
   std::vector<double> damping, lambda_exact, ratio;
   for (const auto& row : data.eigen) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "fisherkit/analysis/errors.hpp"
@@ -166,6 +167,89 @@ TEST(InversionSummary, CarriesRunJsonThroughIntoJsonAndMarkdown) {
   EXPECT_THAT(md, HasSubstr("| 2 (2× slower) |"));
   EXPECT_THAT(md, HasSubstr("[5 %, 10 %] on 75 % of the updates"));
   EXPECT_THAT(md, HasSubstr("Hyndman & Fan type 7"));
+}
+
+// A folder from before the cross-check columns and the plan reads as it did: no cross-check
+// summary, nothing listed as not run.
+TEST(InversionSummary, AFolderWithoutTheCrossCheckColumnsHasNoCrossCheckSummary) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  const auto data = fa::read_inversion(dir.path());
+  EXPECT_FALSE(data.has_cross_check);
+  EXPECT_TRUE(std::isnan(data.per_update.front().angle_to_cross_check));
+  const Json s = fa::inversion_summary(data);
+  EXPECT_FALSE(s.contains("reference_cross_check"));
+  EXPECT_FALSE(s.contains("method_schedule"));
+  EXPECT_FALSE(s["methods"]["cg"].contains("angle_to_cross_check"));
+  const std::string md = fa::inversion_markdown(s);
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("Not run at every compared update")));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("Cross-check")));
+}
+
+// bench_inversion's cross-check columns (nan where it did not run) and its plan in run.json.
+TEST(InversionSummary, SummarisesTheCrossCheckAndListsWhatDidNotRunWithItsReason) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  std::string per_update = read_file(dir / "per_update.csv");
+  std::string with_angle;
+  std::istringstream lines(per_update);
+  int row = 0;
+  for (std::string line; std::getline(lines, line); ++row) {
+    with_angle += line + (row == 0 ? ",angle_to_cross_check" : row % 2 ? ",1e-15" : ",nan") + "\n";
+  }
+  write_file(dir / "per_update.csv", with_angle);
+  std::string eigen;
+  std::istringstream eigen_lines(read_file(dir / "eigen.csv"));
+  // Updates 0 and 2 cross-checked (λmax 60 and 120 against 60 (1 + 1e-12) and 120), 1 and 3 not.
+  const char* extra[] = {",lambda_max_cross_check,cross_check_step_difference",
+                         ",60.00000000006,2e-14", ",nan,nan", ",120,4e-14", ",nan,nan"};
+  row = 0;
+  for (std::string line; std::getline(eigen_lines, line); ++row) eigen += line + extra[row] + "\n";
+  write_file(dir / "eigen.csv", eigen);
+  write_file(dir / "run.json", R"({"env": "Acrobot-v1",
+      "method_schedule": {"cg": {"schedule": "every compared update", "every": 1, "reason": ""},
+                          "gauss-jordan": {"schedule": "every 2nd compared update", "every": 2,
+                                           "reason": "p = 4,803 is over 2,000 parameters"},
+                          "cholmod": {"schedule": "skipped", "every": 0,
+                                      "reason": "too big for the test"}},
+      "cross_check": {"enabled": true, "schedule": "every 2nd compared update", "every": 2,
+                      "reason": "with the exact p x p methods"}})");
+
+  const auto data = fa::read_inversion(dir.path());
+  EXPECT_TRUE(data.has_cross_check);
+  const auto report = fa::summarize_inversion(dir.path(), tables_only());
+  const Json& cc = report.summary["reference_cross_check"];
+  EXPECT_EQ(cc["updates_checked"], 2);
+  EXPECT_NEAR(cc["step_difference"]["max"].get<double>(), 4e-14, 1e-28);
+  EXPECT_NEAR(cc["lambda_max_relative_difference"]["max"].get<double>(), 1e-12, 1e-15);
+  EXPECT_EQ(report.summary["methods"]["cg"]["angle_to_cross_check"]["count"], 2);
+  EXPECT_EQ(report.summary["methods"]["cg"]["angle_to_cross_check"]["non_finite"], 2);
+  EXPECT_EQ(report.summary["method_schedule"]["cholmod"]["every"], 0);
+  EXPECT_EQ(report.summary["cross_check"]["every"], 2);
+  const std::string& md = report.markdown;
+  EXPECT_THAT(md,
+              HasSubstr("Not run at every compared update:\n\n"
+                        "- `gauss-jordan`: every 2nd compared update — p = 4,803 is over 2,000 "
+                        "parameters\n"
+                        "- `cholmod`: skipped — too big for the test\n"
+                        "- the p × p cross-check of the exact step: every 2nd compared update — "
+                        "with the exact p x p methods\n"));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("- `cg`:")));
+  EXPECT_THAT(md, HasSubstr("p × p eigendecomposition of F on 2 updates: relative step difference "
+                            "median 3e-14, max 4e-14"));
+  // The plan has its own section, not lines in the settings list.
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("`method_schedule.")));
+}
+
+TEST(InversionSummary, ASkippedCrossCheckIsSaidWithItsReason) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  write_file(dir / "run.json", R"({"cross_check": {"enabled": false, "schedule": "skipped",
+      "every": 0, "reason": "p = 35,716 is over the cross-check limit of 2,000 parameters"}})");
+  const auto report = fa::summarize_inversion(dir.path(), tables_only());
+  EXPECT_THAT(report.markdown,
+              HasSubstr("No p × p cross-check of the exact step: p = 35,716 is over the "
+                        "cross-check limit of 2,000 parameters.\n"));
 }
 
 TEST(InversionSummary, WithoutRunJsonTheRunIsNull) {

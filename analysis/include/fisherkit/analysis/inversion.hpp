@@ -1,6 +1,7 @@
 #pragma once
 // The inversion study's summary and figures, computed only from what bench_inversion wrote into
 // its folder: per_update.csv, eigen.csv and (optionally) run.json.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -29,6 +30,9 @@ struct UpdateRow {
   double iterations = 0.0;
   double operator_applications = 0.0;
   double seconds = 0.0;  ///< per solve
+  /// Radians to the p × p eigendecomposition's step (NaN where it was not computed, or in a
+  /// folder from before the column).
+  double angle_to_cross_check = std::nan("");
 };
 
 /// One row of eigen.csv.
@@ -42,7 +46,11 @@ struct EigenRow {
   double power_operator_applications = 0.0;
   double lanczos_operator_applications = 0.0;
   double paper_operator_applications = 0.0;
-  double exact_step_norm = 0.0;  ///< norm of the reference (eigendecomposition) step
+  double exact_step_norm = 0.0;  ///< norm of the reference step
+  /// The p × p eigendecomposition's λmax and the relative difference of its step from the
+  /// reference step (NaN where not computed, or in a folder from before the columns).
+  double lambda_max_cross_check = std::nan("");
+  double cross_check_step_difference = std::nan("");
 };
 
 struct InversionData {
@@ -50,12 +58,16 @@ struct InversionData {
   std::vector<UpdateRow> per_update;
   std::vector<EigenRow> eigen;
   nlohmann::ordered_json run;  ///< run.json as written, or null if the folder has none
+  /// Whether the files have the cross-check columns (angle_to_cross_check, lambda_max_cross_check,
+  /// cross_check_step_difference).
+  bool has_cross_check = false;
   /// Methods present, in inversion_method_order() first, then in order of appearance.
   std::vector<std::string> methods() const;
 };
 
 /// Reads per_update.csv, eigen.csv (both required, with the columns of the bench_inversion
-/// contract; extra columns are ignored) and run.json (optional). InputError naming the file, line
+/// contract; the cross-check columns are read when present, other extra columns are ignored) and
+/// run.json (optional). InputError naming the file, line
 /// and column on anything missing or malformed, or an update listed twice in eigen.csv.
 InversionData read_inversion(const std::filesystem::path& folder);
 
@@ -67,10 +79,14 @@ InversionData read_inversion(const std::filesystem::path& folder);
 /// lambda_max_exact and damping / lambda_max_exact with the fraction of updates in [0.05, 0.10];
 /// for each λmax estimator (power, lanczos, paper) the Summary of its relative error
 /// |est − exact| / |exact|, the fractions within 1e-2 and 1e-6, and the Summary of its operator
-/// applications; the run's settings under "run".
+/// applications; the run's settings under "run"; with the cross-check columns, each method's
+/// Summary of angle_to_cross_check and, under "reference_cross_check", the updates checked and the
+/// Summary of the two references' step difference and λmax relative difference; run.json's
+/// method_schedule and cross_check (which methods did not run at every update, and why).
 nlohmann::ordered_json inversion_summary(const InversionData& data);
 
-/// The summary as Markdown: a settings list, one table of the methods, one of λmax and damping.
+/// The summary as Markdown: a settings list, one table of the methods, the methods not run at every
+/// compared update with their reasons, the cross-check, one table of λmax and damping.
 std::string inversion_markdown(const nlohmann::ordered_json& summary);
 
 /// Writes into `out_dir` the data file inversion.dat and the scripts inversion.gp and
