@@ -18,6 +18,8 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("inversion study: " + what);
 }
 
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
 MethodMetrics measure(Method method, const MethodRun& run, const ReferenceStep& ref,
                       const FisherSystem& s) {
   MethodMetrics m;
@@ -28,13 +30,14 @@ MethodMetrics measure(Method method, const MethodRun& run, const ReferenceStep& 
   m.seconds = run.seconds;
   const Eigen::VectorXd& x = run.result.x;
   if (x.size() != ref.x.size() || !x.allFinite()) {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    m.step_norm = m.angle_to_exact = m.relative_residual = nan;
+    m.step_norm = m.angle_to_exact = m.relative_residual = m.angle_to_cross_check = kNan;
     return m;
   }
   m.step_norm = x.norm();
+  // A failed reference is NaN throughout, and so is every angle to it.
   m.angle_to_exact = angle_between(ref.x, x);
-  m.relative_residual = relative_residual(ref.fisher, s.damping, x, s.grad);
+  m.relative_residual = study_residual(s, ref, x);
+  m.angle_to_cross_check = ref.cross_check ? angle_between(ref.cross_check->x, x) : kNan;
   return m;
 }
 
@@ -57,15 +60,32 @@ void validate(const StudyOptions& o) {
   require(std::isfinite(o.paper_stop) && o.paper_stop > 0, "paper_stop must be > 0");
   require(!o.methods.empty(), "no methods to compare");
   for (Method m : o.methods) require(m != nullptr, "a method is not set");
+  try {
+    validate(o.reference);
+    validate(o.dense);
+  } catch (const std::invalid_argument& e) {
+    require(false, e.what());
+  }
+}
+
+StudyPlan plan_study(const StudyOptions& o, Eigen::Index p, Eigen::Index m) {
+  StudyPlan plan;
+  plan.methods = plan_methods(o.methods, p, m, o.dense);
+  plan.cross_check = plan_cross_check(p, o.reference.cross_check_max_params, o.dense);
+  return plan;
 }
 
 struct InversionStudy::State {
   MethodRunner runner;
+  StudyPlan plan;
+  Eigen::Index p = -1;  // the network and batch the plan was made for
+  Eigen::Index m = -1;
+  std::int64_t comparisons = 0;
 };
 
 InversionStudy::InversionStudy(StudyOptions options) : options_(std::move(options)) {
   validate(options_);
-  state_ = std::make_unique<State>(State{MethodRunner(options_.krylov)});
+  state_ = std::make_unique<State>(State{MethodRunner(options_.krylov), {}});
 }
 InversionStudy::~InversionStudy() = default;
 InversionStudy::InversionStudy(InversionStudy&&) noexcept = default;
@@ -83,16 +103,47 @@ UpdateReport InversionStudy::compare(const FisherSystem& s) {
   require(std::isfinite(s.damping) && s.damping > 0,
           "damping must be finite and > 0, got " + std::to_string(s.damping));
 
-  const ReferenceStep ref = reference_step(s);
+  State& st = *state_;
+  const Eigen::Index m = s.states.rows() * s.net.outputs();
+  if (st.p < 0) {
+    st.plan = plan_study(options_, p, m);
+    st.p = p;
+    st.m = m;
+  }
+  // The plan (and its budget) was made for one network and batch size.
+  require(p == st.p && m == st.m, "the system has p = " + std::to_string(p) +
+                                      " and m = " + std::to_string(m) +
+                                      ", the study's first had p = " + std::to_string(st.p) +
+                                      " and m = " + std::to_string(st.m));
+
+  ReferenceOptions reference = options_.reference;
+  if (!st.plan.cross_check.runs_at(st.comparisons)) reference.cross_check_max_params = 0;
+  const ReferenceStep ref = reference_step(s, reference);
   UpdateReport report;
   report.update = s.update;
   report.episode = static_cast<int>(s.episode);
-  for (Method method : options_.methods) {
-    const MethodRun run = state_->runner.run(method, s);
-    report.methods.push_back(measure(method, run, ref, s));
+  for (const MethodPlan& plan : st.plan.methods) {
+    if (!plan.runs_at(st.comparisons)) continue;
+    const MethodRun run = st.runner.run(plan.method, s);
+    report.methods.push_back(measure(plan.method, run, ref, s));
   }
   report.eigen = estimate_lambda_max(s, ref, options_);
+  if (ref.cross_check) {
+    report.eigen.lambda_max_cross_check = ref.cross_check->lambda_max;
+    report.eigen.cross_check_step_difference = relative_difference(ref.x, ref.cross_check->x);
+  } else {
+    report.eigen.lambda_max_cross_check = report.eigen.cross_check_step_difference = kNan;
+  }
+  ++st.comparisons;
   return report;
+}
+
+const StudyPlan& InversionStudy::plan() const {
+  return state_->plan;
+}
+
+std::int64_t InversionStudy::comparisons() const {
+  return state_->comparisons;
 }
 
 }  // namespace fisherkit::bench

@@ -13,18 +13,52 @@ namespace fisherkit::bench {
 
 namespace {
 // What run_json writes besides the settings.
-constexpr std::string_view kInfoKeys[] = {"tool",         "reference_step",  "timing",
-                                          "updates",      "wall_seconds",    "cpu_model",
-                                          "git_revision", "library_versions"};
+constexpr std::string_view kInfoKeys[] = {
+    "tool",    "reference_step", "timing",    "method_schedule", "cross_check",
+    "updates", "wall_seconds",   "cpu_model", "git_revision",    "library_versions"};
+
+// Settings that run.json files written before them lack; such a file reads as the defaults.
+constexpr std::string_view kLaterSettings[] = {"cross_check_max_params",
+                                               "dense_every_update_max_params", "dense_every",
+                                               "dense_max_params", "memory_budget_gib"};
+
+constexpr double kBytesPerGib = 1024.0 * 1024.0 * 1024.0;
 }  // namespace
 
-nlohmann::ordered_json run_json(const RunSettings& s, std::optional<std::int64_t> updates,
+StudyOptions study_options(const RunSettings& s) {
+  StudyOptions o;
+  o.krylov = {s.solver_rtol, s.maxit};
+  o.seed = s.seed;
+  o.reference.cross_check_max_params = s.cross_check_max_params;
+  o.dense.every_update_max_params = s.dense_every_update_max_params;
+  o.dense.every = s.dense_every;
+  o.dense.max_params = s.dense_max_params;
+  o.dense.memory_bytes = s.memory_budget_gib * kBytesPerGib;
+  validate(o);
+  return o;
+}
+
+nlohmann::ordered_json run_json(const RunSettings& s, const StudyPlan& plan,
+                                std::optional<std::int64_t> updates,
                                 std::optional<double> wall_seconds) {
   nlohmann::ordered_json j;
   j["tool"] = "bench_inversion";
   solvers::fields_to_json(s, j);
   if (s.mode != "replay") j.erase("replay");
-  j["reference_step"] = "symmetric eigendecomposition of the explicit F";
+  j["reference_step"] =
+      "eigendecomposition of the m x m Gram matrix J J^T (Woodbury identity), one step of "
+      "iterative refinement";
+  nlohmann::ordered_json schedule = nlohmann::ordered_json::object();
+  for (const MethodPlan& m : plan.methods) {
+    schedule[std::string(to_string(m.method))] = {
+        {"schedule", m.schedule()}, {"every", m.every}, {"reason", m.reason}};
+  }
+  j["method_schedule"] = std::move(schedule);
+  j["cross_check"] = {{"method", "symmetric eigendecomposition of the explicit p x p F"},
+                      {"enabled", !plan.cross_check.skipped()},
+                      {"schedule", plan.cross_check.schedule()},
+                      {"every", plan.cross_check.every},
+                      {"reason", plan.cross_check.reason}};
   j["timing"] =
       "seconds per solve from (net, theta, states, g, d) to x, including what each method builds "
       "(forward pass; explicit J and F; CHOLMOD numeric factorisation; layer-wise Gram)";
@@ -47,6 +81,15 @@ RunSettings run_settings_from_json(const nlohmann::json& j) {
   nlohmann::json settings = j;
   const bool replay = j.contains("mode") && j["mode"] == "replay";
   if (!replay && !settings.contains("replay")) settings["replay"] = "";
+  const nlohmann::ordered_json defaults = [] {
+    nlohmann::ordered_json d;
+    solvers::fields_to_json(RunSettings{}, d);
+    return d;
+  }();
+  for (std::string_view key : kLaterSettings) {
+    const std::string k(key);
+    if (!settings.contains(k)) settings[k] = defaults[k];
+  }
   RunSettings s;
   try {
     solvers::fields_from_json(settings, s);

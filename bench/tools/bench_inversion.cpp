@@ -2,8 +2,11 @@
 // CartPole-v0 for 100 episodes (the agent's ngdqn-cg preset: 4-64-2 tanh, batch 128, memory 50,000,
 // learning rate 0.01, fixed damping), stepping with CG, and at every update solves the same
 // (F + d I) x = g with every method against the exact reference step; or it does the same on a
-// recorded run (--replay FILE.h5). Writes per_update.csv, eigen.csv, run.json, fisher.h5 (live
-// runs) and, through the analysis library, summary.json, summary.md and the figures.
+// recorded run (--replay FILE.h5). --env runs it on the preset's network for another of the
+// paper's environments (Acrobot-v1's 6-64-64-3, LunarLander-v2's 8-256-128-4), with that
+// environment's default episodes and --every. Writes per_update.csv, eigen.csv, run.json,
+// fisher.h5 (live runs) and, through the analysis library, summary.json, summary.md and the
+// figures.
 //
 // Exit status: 0 done, 1 the run failed (training fault, I/O, plotting), 2 bad options or input.
 
@@ -47,9 +50,40 @@ struct Cli {
   std::optional<std::uint64_t> seed;
   std::string out = "results/inversion";
   std::string replay;
-  int every = 1;
+  std::optional<int> every;
+  std::optional<int> cross_check_max_params;
+  std::optional<int> dense_every_update_max_params;
+  std::optional<int> dense_every;
+  std::optional<int> dense_max_params;
+  std::optional<double> memory_budget_gib;
   bool figures = true;
 };
+
+// Each environment's default study. CartPole-v0's is the paper's (100 episodes, every update), and
+// CartPole-v1 (the same preset, its episodes as short this early in training) keeps it. Acrobot's
+// episodes run to their 500-step limit and LunarLander's network is 80 times CartPole's, so those
+// train for fewer episodes and compare fewer updates (--every), so that a default study finishes
+// within 15 minutes on this project's 2-core machine under load (bench/README.md gives the times
+// measured). At Acrobot the exact p x p methods' O(p^3) solves dominate (on every 10th compared
+// update, method_plan.hpp); at LunarLander the training does.
+struct StudyDefaults {
+  std::string_view env;
+  int episodes;
+  int every;
+};
+constexpr StudyDefaults kStudyDefaults[] = {
+    {"CartPole-v0", 100, 1},
+    {"CartPole-v1", 100, 1},
+    {"Acrobot-v1", 10, 250},
+    {"LunarLander-v2", 20, 50},
+};
+
+const StudyDefaults& study_defaults(std::string_view env) {
+  for (const StudyDefaults& d : kStudyDefaults)
+    if (d.env == env) return d;
+  throw std::invalid_argument("no inversion study defaults for the environment '" +
+                              std::string(env) + "'");
+}
 
 /// A CLI11 check from a settings table's range, so the option and the setting agree.
 CLI::Validator in_range(const solvers::Interval& range) {
@@ -83,12 +117,27 @@ std::string status_line(const bench::UpdateReport& r) {
   return text;
 }
 
-bench::StudyOptions study_options(double rtol, int maxit, std::uint64_t seed) {
-  bench::StudyOptions o;
-  o.krylov = {rtol, maxit};
-  o.seed = seed;
-  bench::validate(o);
-  return o;
+// The budget settings from the command line, else from `from` (a recorded run, or the defaults).
+void budget_settings(const Cli& cli, const bench::RunSettings& from, bench::RunSettings& s) {
+  s.cross_check_max_params = cli.cross_check_max_params.value_or(from.cross_check_max_params);
+  s.dense_every_update_max_params =
+      cli.dense_every_update_max_params.value_or(from.dense_every_update_max_params);
+  s.dense_every = cli.dense_every.value_or(from.dense_every);
+  s.dense_max_params = cli.dense_max_params.value_or(from.dense_max_params);
+  s.memory_budget_gib = cli.memory_budget_gib.value_or(from.memory_budget_gib);
+}
+
+// Says on stderr, before the run, what the plan leaves out, so a long run is not a surprise.
+void announce(const bench::StudyPlan& plan) {
+  for (const bench::MethodPlan& m : plan.methods) {
+    if (m.every == 1) continue;
+    std::fprintf(stderr, "bench_inversion: %s: %s (%s)\n", std::string(m.method->name).c_str(),
+                 m.schedule().c_str(), m.reason.c_str());
+  }
+  if (plan.cross_check.every != 1) {
+    std::fprintf(stderr, "bench_inversion: p x p cross-check of the reference step: %s (%s)\n",
+                 plan.cross_check.schedule().c_str(), plan.cross_check.reason.c_str());
+  }
 }
 
 // --- live training -------------------------------------------------------------------------
@@ -96,7 +145,7 @@ bench::StudyOptions study_options(double rtol, int maxit, std::uint64_t seed) {
 agent::Config live_config(const Cli& cli) {
   const std::string env = cli.env.value_or("CartPole-v0");
   agent::Config c = agent::make_preset("ngdqn-cg", env);
-  c.episodes = cli.episodes.value_or(100);
+  c.episodes = cli.episodes.value_or(study_defaults(env).episodes);
   if (cli.stepper) c.solver = *cli.stepper;
   if (cli.damping) c.damping = *cli.damping;
   if (cli.solver_rtol) c.solver_rtol = *cli.solver_rtol;
@@ -117,23 +166,29 @@ bench::RunSettings settings_of(const agent::Config& c, const Cli& cli, const fis
   s.solver_rtol = c.solver_rtol;
   s.maxit = c.solver_maxit;
   s.seed = c.seed;
-  s.every = cli.every;
+  s.every = cli.every.value_or(study_defaults(c.env).every);
   s.layers = net.spec().layers;
   s.activation = std::string(fisher::to_string(net.spec().activation));
   s.batch_size = c.batch_size;
   s.memory_size = c.memory_size;
   s.learning_rate = c.learning_rate;
+  budget_settings(cli, bench::RunSettings{}, s);
   return s;
 }
 
 std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::path& out,
-                      bench::RunSettings& settings) {
+                      bench::RunSettings& settings, bench::StudyPlan& plan) {
   agent::Trainer trainer(config);
   settings = settings_of(config, cli, trainer.network());
+  const bench::StudyOptions options = bench::study_options(settings);
+  plan =
+      bench::plan_study(options, trainer.network().num_params(),
+                        static_cast<Eigen::Index>(config.batch_size) * trainer.network().outputs());
+  announce(plan);
   bench::write_json_atomically(out / "run.json",
-                               bench::run_json(settings, std::nullopt, std::nullopt));
+                               bench::run_json(settings, plan, std::nullopt, std::nullopt));
 
-  bench::InversionStudy study(study_options(config.solver_rtol, config.solver_maxit, config.seed));
+  bench::InversionStudy study(options);
   bench::StudyFiles files(out);
   fisher::FisherLogHeader header;
   header.spec = trainer.network().spec();
@@ -149,7 +204,7 @@ std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::pat
   std::string last_status = "waiting for the first update";
 
   trainer.set_update_observer([&](const agent::UpdateView& v) {
-    if (v.update % cli.every != 0) return;
+    if (v.update % settings.every != 0) return;
     fisher::Snapshot snap;
     agent::fill_snapshot(v, snap);
     log.append(snap);
@@ -188,7 +243,8 @@ std::optional<bench::RunSettings> sibling_run_settings(const fs::path& log) {
   }
 }
 
-std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings& settings) {
+std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings& settings,
+                        bench::StudyPlan& plan) {
   std::optional<fisher::FisherLogReader> reader;
   try {
     reader.emplace(cli.replay);
@@ -212,7 +268,9 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
       cli.solver_rtol.value_or(recorded ? recorded->solver_rtol : preset.solver_rtol);
   settings.maxit = cli.maxit.value_or(recorded ? recorded->maxit : preset.solver_maxit);
   settings.seed = cli.seed.value_or(recorded ? recorded->seed : h.seed);
-  settings.every = cli.every;
+  // The log holds the compared updates only: a replay compares all of them unless told otherwise.
+  settings.every = cli.every.value_or(1);
+  budget_settings(cli, recorded ? *recorded : bench::RunSettings{}, settings);
   settings.preset = recorded ? recorded->preset : std::string("ngdqn-cg");
   settings.batch_size = recorded ? recorded->batch_size : 0;
   settings.memory_size = recorded ? recorded->memory_size : 0;
@@ -225,13 +283,16 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
     settings.episodes = static_cast<int>(last.episode + 1);
     if (settings.batch_size == 0) settings.batch_size = static_cast<int>(first.states.rows());
   }
-  const bench::StudyOptions options =
-      study_options(settings.solver_rtol, settings.maxit, settings.seed);
+  const bench::StudyOptions options = bench::study_options(settings);
   const std::int64_t count = reader->count();
+  const Eigen::Index batch = count > 0 ? reader->read(0).states.rows() : settings.batch_size;
+  plan = bench::plan_study(options, reader->network().num_params(),
+                           batch * reader->network().outputs());
   reader.reset();
+  announce(plan);
 
   bench::write_json_atomically(out / "run.json",
-                               bench::run_json(settings, std::nullopt, std::nullopt));
+                               bench::run_json(settings, plan, std::nullopt, std::nullopt));
   bench::InversionStudy study(options);
   bench::StudyFiles files(out);
   agent::ProgressOptions po;
@@ -240,7 +301,7 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   agent::ProgressReporter progress(std::max<std::int64_t>(count, 1), po);
   std::string last_status = "empty log";
   const std::int64_t compared =
-      bench::replay_fisher_log(cli.replay, study, files, cli.every,
+      bench::replay_fisher_log(cli.replay, study, files, settings.every,
                                [&](std::int64_t done, std::int64_t, const bench::UpdateReport& r) {
                                  last_status = status_line(r);
                                  progress.update(done, last_status);
@@ -255,13 +316,25 @@ int main(int argc, char** argv) {
   CLI::App app{
       "The paper's inversion study: NGDQN on CartPole-v0 (100 episodes, stepping with CG), and at "
       "every update (F + d I) x = g solved by every registered method against the exact step "
-      "(eigendecomposition of F), with the largest eigenvalue of F by power iteration, Lanczos and "
-      "the paper's Appendix C method.",
+      "(eigendecomposition of the m x m Gram matrix J J^T, cross-checked by the p x p "
+      "eigendecomposition of F where p allows), with the largest eigenvalue of F by power "
+      "iteration, Lanczos and the paper's Appendix C method. --env runs it on the networks of the "
+      "paper's other environments; methods that need a p x p matrix run within a budget.",
       "bench_inversion"};
   Cli cli;
-  auto* episodes = app.add_option("--episodes", cli.episodes, "Training episodes (default 100)")
-                       ->check(CLI::PositiveNumber);
-  auto* env = app.add_option("--env", cli.env, "Environment (default CartPole-v0)");
+  std::string defaults_text;
+  for (const StudyDefaults& d : kStudyDefaults) {
+    defaults_text += (defaults_text.empty() ? "" : ", ") + std::string(d.env) + " " +
+                     std::to_string(d.episodes) + " and " + std::to_string(d.every);
+  }
+  auto* episodes =
+      app.add_option("--episodes", cli.episodes,
+                     "Training episodes (default per environment; episodes and --every: " +
+                         defaults_text + ")")
+          ->check(CLI::PositiveNumber);
+  std::string envs;
+  for (const std::string& e : agent::preset_envs()) envs += (envs.empty() ? "" : ", ") + e;
+  auto* env = app.add_option("--env", cli.env, "Environment (default CartPole-v0): " + envs);
   auto* stepper =
       app.add_option("--stepper", cli.stepper,
                      "Solver that steps the agent (default cg): " + solvers::method_list());
@@ -278,8 +351,34 @@ int main(int argc, char** argv) {
   auto* replay = app.add_option("--replay", cli.replay,
                                 "Run the comparison on a Fisher log instead of training")
                      ->check(CLI::ExistingFile);
-  app.add_option("--every", cli.every, "Compare (and log) every K-th update (default 1)")
+  app.add_option("--every", cli.every,
+                 "Compare (and log) every K-th update (default per environment, see --episodes; "
+                 "replay: 1)")
       ->check(CLI::PositiveNumber);
+  const bench::RunSettings budget_defaults;
+  app.add_option("--cross-check-max-params", cli.cross_check_max_params,
+                 "Cross-check the reference step with the p x p eigendecomposition of F up to this "
+                 "many parameters (default " +
+                     std::to_string(budget_defaults.cross_check_max_params) + "; 0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--dense-every-above", cli.dense_every_update_max_params,
+                 "Above this many parameters, exact methods on a p x p matrix run on every "
+                 "--dense-every-th compared update only (default " +
+                     std::to_string(budget_defaults.dense_every_update_max_params) + ")")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option(
+         "--dense-every", cli.dense_every,
+         "See --dense-every-above (default " + std::to_string(budget_defaults.dense_every) + ")")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--dense-max-params", cli.dense_max_params,
+                 "Above this many parameters, exact methods on a p x p matrix are skipped "
+                 "(default " +
+                     std::to_string(budget_defaults.dense_max_params) + ")")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--memory-budget-gib", cli.memory_budget_gib,
+                 "Memory the p x p matrices of one method may take; a method over it is skipped "
+                 "(default 0: half of physical memory)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("!--no-figures", cli.figures, "Write the tables but skip gnuplot");
   for (auto* o : {episodes, env, stepper, damping}) replay->excludes(o);
 
@@ -294,8 +393,16 @@ int main(int argc, char** argv) {
   const fs::path out(cli.out);
   const auto start = std::chrono::steady_clock::now();
   bench::RunSettings settings;
+  bench::StudyPlan plan;
   std::int64_t updates = 0;
   try {
+    try {
+      bench::RunSettings budget;
+      budget_settings(cli, bench::RunSettings{}, budget);
+      (void)bench::study_options(budget);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
     std::optional<agent::Config> config;
     if (cli.replay.empty()) {
       try {
@@ -316,7 +423,8 @@ int main(int argc, char** argv) {
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec) throw UsageError("--out " + out.string() + ": " + ec.message());
-    updates = config ? run_live(*config, cli, out, settings) : run_replay(cli, out, settings);
+    updates =
+        config ? run_live(*config, cli, out, settings, plan) : run_replay(cli, out, settings, plan);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "bench_inversion: %s\n", e.what());
     return 2;
@@ -327,7 +435,7 @@ int main(int argc, char** argv) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   try {
-    bench::write_json_atomically(out / "run.json", bench::run_json(settings, updates, wall));
+    bench::write_json_atomically(out / "run.json", bench::run_json(settings, plan, updates, wall));
     analysis::InversionOptions ao;
     ao.figures = cli.figures;
     const analysis::InversionReport report = analysis::summarize_inversion(out, ao);

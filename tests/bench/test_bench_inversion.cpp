@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -109,11 +110,12 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
   }
   EXPECT_EQ(read_csv(live() / "per_update.csv").header,
             split("update,episode,method,step_norm,angle_to_exact,relative_residual,iterations,"
-                  "operator_applications,seconds"));
+                  "operator_applications,seconds,angle_to_cross_check"));
   EXPECT_EQ(read_csv(live() / "eigen.csv").header,
             split("update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,"
                   "lambda_max_paper,power_operator_applications,lanczos_operator_applications,"
-                  "paper_operator_applications,exact_step_norm"));
+                  "paper_operator_applications,exact_step_norm,lambda_max_cross_check,"
+                  "cross_check_step_difference"));
   std::ifstream in(live() / "run.json");
   const nlohmann::json run = nlohmann::json::parse(in);
   for (const char* key : {"env", "episodes", "stepper", "damping", "solver_rtol", "maxit", "seed",
@@ -155,9 +157,34 @@ TEST_F(BenchInversion, ExactMethodsAgreeWithTheReferenceStep) {
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string method = pu.rows[i][pu.column("method")];
     if (exact.count(method) == 0) continue;
-    EXPECT_LT(pu.number(i, "angle_to_exact"), 1e-6) << method << " row " << i;
+    EXPECT_LT(pu.number(i, "angle_to_exact"), 1e-8) << method << " row " << i;
+    EXPECT_LT(pu.number(i, "angle_to_cross_check"), 1e-8) << method << " row " << i;
     EXPECT_LT(pu.number(i, "relative_residual"), 1e-10) << method << " row " << i;
   }
+}
+
+// The Gram reference and the p x p eigendecomposition agree at every update of the CartPole net.
+TEST_F(BenchInversion, BothExactReferencesAgree) {
+  ASSERT_EQ(live_status, 0);
+  const Csv eig = read_csv(live() / "eigen.csv");
+  ASSERT_FALSE(eig.rows.empty());
+  for (std::size_t i = 0; i < eig.rows.size(); ++i) {
+    EXPECT_LT(eig.number(i, "cross_check_step_difference"), 1e-10) << "row " << i;
+    const double exact = eig.number(i, "lambda_max_exact");
+    EXPECT_NEAR(eig.number(i, "lambda_max_cross_check"), exact, 1e-10 * exact) << "row " << i;
+  }
+  std::ifstream in(live() / "run.json");
+  const nlohmann::json run = nlohmann::json::parse(in);
+  EXPECT_EQ(run["cross_check"]["enabled"], true);
+  EXPECT_EQ(run["cross_check_max_params"], 2000);
+  for (const auto& [method, plan] : run["method_schedule"].items()) {
+    EXPECT_EQ(plan["every"], 1) << method;
+    EXPECT_EQ(plan["reason"], "") << method;
+  }
+  std::ifstream md_in(live() / "summary.md");
+  const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("Cross-check of the exact step"), std::string::npos) << md;
+  EXPECT_EQ(md.find("Not run at every compared update"), std::string::npos) << md;
 }
 
 TEST_F(BenchInversion, KrylovStepsPointAlmostAlongTheExactStep) {

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace fisherkit::bench {
 namespace {
@@ -130,6 +132,62 @@ TEST(InversionStudy, ReferenceStepSolvesTheDampedSystem) {
   EXPECT_NEAR(ref.lambda_min, 0, 1e-10 * ref.lambda_max);
 }
 
+TEST(InversionStudy, TheGramReferenceIsCrossCheckedByThePxPEigendecomposition) {
+  const Synthetic s(18);
+  InversionStudy study;
+  ASSERT_TRUE(study.plan().methods.empty());  // planned at the first comparison
+  const UpdateReport r = study.compare(s.system(6));
+  ASSERT_EQ(study.plan().cross_check.every, 1);
+  EXPECT_LT(r.eigen.cross_check_step_difference, 1e-10);
+  EXPECT_LT(std::abs(r.eigen.lambda_max_cross_check - r.eigen.lambda_max_exact),
+            1e-10 * r.eigen.lambda_max_exact);
+  for (const MethodMetrics& m : r.methods) {
+    SCOPED_TRACE(std::string(to_string(m.method)));
+    // Both references are exact: each step is as far from one as from the other.
+    EXPECT_NEAR(m.angle_to_cross_check, m.angle_to_exact, 1e-9);
+    if (m.method->exact) {
+      EXPECT_LT(m.angle_to_cross_check, 1e-8);
+    }
+  }
+}
+
+// The CartPole net under a budget that thins CHOLMOD (its factor fits, 3.9 MB) and skips the
+// methods on the explicit F and the cross-check (4.9 MB each): rows only where the plan runs them.
+TEST(InversionStudy, ThePlanThinsAndSkipsThePxPMethods) {
+  const Synthetic s(19);
+  StudyOptions options;
+  options.dense.every_update_max_params = 100;
+  options.dense.every = 3;
+  options.dense.memory_bytes = 4.5e6;
+  InversionStudy study(options);
+  for (int comparison = 0; comparison < 5; ++comparison) {
+    const UpdateReport r = study.compare(s.system(6, comparison));
+    std::vector<std::string> names;
+    for (const MethodMetrics& m : r.methods) names.emplace_back(to_string(m.method));
+    const std::vector<std::string> expected =
+        comparison % 3 == 0 ? std::vector<std::string>{"minres-qlp", "cg", "cholmod", "woodbury"}
+                            : std::vector<std::string>{"minres-qlp", "cg", "woodbury"};
+    EXPECT_EQ(names, expected) << "comparison " << comparison;
+    EXPECT_TRUE(std::isnan(r.eigen.lambda_max_cross_check));
+    for (const MethodMetrics& m : r.methods) {
+      EXPECT_TRUE(std::isnan(m.angle_to_cross_check));
+      // Residuals through the products when the explicit F is not formed.
+      if (m.method->exact) {
+        EXPECT_LT(m.relative_residual, 1e-10);
+        EXPECT_LT(m.angle_to_exact, 1e-8);
+      }
+    }
+  }
+  EXPECT_EQ(study.comparisons(), 5);
+  EXPECT_TRUE(study.plan().cross_check.skipped());
+  for (const MethodPlan& p : study.plan().methods) {
+    if (p.method->name == "gauss-jordan" || p.method->name == "cholesky") {
+      EXPECT_TRUE(p.skipped());
+      EXPECT_NE(p.reason.find("memory budget"), std::string::npos) << p.reason;
+    }
+  }
+}
+
 TEST(InversionStudy, MisuseThrowsNamingTheProblem) {
   const Synthetic s(17);
   InversionStudy study;
@@ -147,6 +205,13 @@ TEST(InversionStudy, MisuseThrowsNamingTheProblem) {
   bad = {};
   bad.methods.clear();
   EXPECT_THROW(InversionStudy{bad}, std::invalid_argument);
+  bad = {};
+  bad.dense.every = 0;
+  EXPECT_THROW(InversionStudy{bad}, std::invalid_argument);
+  // The plan is made for the first comparison's network and batch.
+  study.compare(s.system(6));
+  const Synthetic fewer(17, 64);
+  EXPECT_THROW(study.compare(fewer.system(6)), std::invalid_argument);
 }
 
 }  // namespace

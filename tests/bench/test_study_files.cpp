@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -26,12 +27,14 @@ TEST(StudyFiles, HeadersAreTheContractColumns) {
   { StudyFiles files(dir); }
   EXPECT_EQ(lines_of(dir / "per_update.csv"),
             std::vector<std::string>{"update,episode,method,step_norm,angle_to_exact,"
-                                     "relative_residual,iterations,operator_applications,seconds"});
+                                     "relative_residual,iterations,operator_applications,seconds,"
+                                     "angle_to_cross_check"});
   EXPECT_EQ(lines_of(dir / "eigen.csv"),
             std::vector<std::string>{
                 "update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,"
                 "lambda_max_paper,power_operator_applications,lanczos_operator_applications,"
-                "paper_operator_applications,exact_step_norm"});
+                "paper_operator_applications,exact_step_norm,lambda_max_cross_check,"
+                "cross_check_step_difference"});
 }
 
 TEST(StudyFiles, RowsRoundTripAndAreFlushedAsWritten) {
@@ -42,20 +45,26 @@ TEST(StudyFiles, RowsRoundTripAndAreFlushedAsWritten) {
   r.update = 41;
   r.episode = 3;
   r.methods.push_back(
-      {find("cg"), solvers::Status::solved_rtol, 0.1, 1.0 / 3.0, 2e-5, 7, 8, 1.25e-4});
-  r.methods.push_back({find("woodbury"), solvers::Status::solved_rtol, 0.2, 0, 1e-16, 1, 1, 3e-4});
-  r.eigen = {6.0, 81.5, 81.49, 81.5, 80.0, 120, 40, 900, 0.175};
+      {find("cg"), solvers::Status::solved_rtol, 0.1, 1.0 / 3.0, 2e-5, 7, 8, 1.25e-4, 0.25});
+  r.methods.push_back(
+      {find("woodbury"), solvers::Status::solved_rtol, 0.2, 0, 1e-16, 1, 1, 3e-4, std::nan("")});
+  r.eigen = {6.0, 81.5, 81.49, 81.5, 80.0, 120, 40, 900, 0.175, 81.5, 3e-15};
   files.write(r);
   EXPECT_EQ(files.rows_written(), 1);
   // Read while the writer is still open: every finished update is already on disk.
   const auto per_update = lines_of(dir / "per_update.csv");
   ASSERT_EQ(per_update.size(), 3u);
   EXPECT_EQ(per_update[1],
-            "41,3,cg,0.10000000000000001,0.33333333333333331,2.0000000000000002e-05,7,8,0.000125");
+            "41,3,cg,0.10000000000000001,0.33333333333333331,2.0000000000000002e-05,7,8,0.000125,"
+            "0.25");
   EXPECT_EQ(per_update[2].substr(0, 14), "41,3,woodbury,");
+  // Without the cross-check its column reads nan (pandas reads it as NaN).
+  EXPECT_EQ(per_update[2].substr(per_update[2].size() - 4), ",nan");
   const auto eigen = lines_of(dir / "eigen.csv");
   ASSERT_EQ(eigen.size(), 2u);
-  EXPECT_EQ(eigen[1], "41,6,81.5,81.489999999999995,81.5,80,120,40,900,0.17499999999999999");
+  EXPECT_EQ(eigen[1],
+            "41,6,81.5,81.489999999999995,81.5,80,120,40,900,0.17499999999999999,81.5,"
+            "2.9999999999999998e-15");
   std::stringstream cell(per_update[1]);
   std::string field;
   std::vector<std::string> fields;

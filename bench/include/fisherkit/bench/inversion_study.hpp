@@ -3,9 +3,15 @@
 // method, each step compared with an exact reference step, and λmax of the undamped F estimated
 // by three methods against its exact value.
 //
-// The reference step is x* = V diag(1 / (λ_i + d)) Vᵀ g from the symmetric eigendecomposition
-// F = V Λ Vᵀ of the explicit F (Eigen's SelfAdjointEigenSolver): exact up to rounding, and
-// independent of every method it judges (none of them uses an eigendecomposition).
+// The reference step (reference_step.hpp) is x* = (F + d I)⁻¹ g from the eigendecomposition of the
+// m × m Gram matrix J Jᵀ through the Woodbury identity, and λmax = s μmax from the same
+// decomposition: exact up to rounding at every network size the paper trained (p = 450 to 35,716),
+// and independent of every method it judges (none of them uses an eigendecomposition). Where p is
+// small enough (ReferenceOptions::cross_check_max_params) the p × p symmetric eigendecomposition of
+// the explicit F is computed too, and every step's angle to it and its λmax are reported beside.
+//
+// Methods that work from a p × p matrix run under a budget (method_plan.hpp): at every compared
+// update, on every K-th, or not at all, each decision with its reason.
 //
 // Timing (MethodMetrics::seconds) starts from (net, θ, S, g, d) and ends with x, so it includes
 // what each method builds: the forward pass behind the matrix-free operator (MINRES-QLP, CG), the
@@ -22,6 +28,8 @@
 
 #include "fisherkit/bench/fisher_system.hpp"
 #include "fisherkit/bench/method.hpp"
+#include "fisherkit/bench/method_plan.hpp"
+#include "fisherkit/bench/reference_step.hpp"
 #include "fisherkit/bench/update_report.hpp"
 
 #include <cstdint>
@@ -52,10 +60,22 @@ struct StudyOptions {
   std::uint64_t seed = 0;
   /// The methods compared, in the order of per_update.csv.
   std::vector<Method> methods = study_methods();
+  /// The reference step: its refinement and the size up to which the p × p cross-check runs
+  /// (which the memory budget may lower, see plan_cross_check).
+  ReferenceOptions reference;
+  /// The budget of the methods that work from a p × p matrix.
+  DenseBudget dense;
 };
 
 /// Throws std::invalid_argument naming the first bad field.
 void validate(const StudyOptions& options);
+
+/// What the study runs for a network of p parameters and a Jacobian of m = n·k rows.
+struct StudyPlan {
+  std::vector<MethodPlan> methods;  ///< one per StudyOptions::methods, in their order
+  Schedule cross_check;
+};
+StudyPlan plan_study(const StudyOptions& options, Eigen::Index p, Eigen::Index m);
 
 class InversionStudy {
  public:
@@ -64,11 +84,17 @@ class InversionStudy {
   InversionStudy(InversionStudy&&) noexcept;
   InversionStudy& operator=(InversionStudy&&) noexcept;
 
-  /// Solves the system with every method and measures it. A method that fails numerically keeps
-  /// its row (NaN step metrics); misuse (shapes, d ≤ 0) throws std::invalid_argument.
+  /// Solves the system with every method its plan runs at this comparison and measures it. A
+  /// method that fails numerically keeps its row (NaN step metrics), as does every method when
+  /// the reference fails; misuse (shapes, d ≤ 0, a network or batch size other than the first
+  /// comparison's) throws std::invalid_argument.
   UpdateReport compare(const FisherSystem& system);
 
   const StudyOptions& options() const { return options_; }
+  /// The plan for the first comparison's p and m (plan_study; empty before it).
+  const StudyPlan& plan() const;
+  /// Comparisons made so far.
+  std::int64_t comparisons() const;
 
  private:
   struct State;  // per-run state reused across updates (CHOLMOD's symbolic analysis)

@@ -3,6 +3,8 @@
 // and by a replay of the run's log). The settings are one table (RunSettings::fields()) that
 // writing and reading share; the rest of the file describes the machine and the run's totals.
 
+#include "fisherkit/bench/inversion_study.hpp"
+
 #include <fisherkit/solvers/field_table.hpp>
 #include <fisherkit/solvers/solve_method.hpp>
 
@@ -34,6 +36,12 @@ struct RunSettings {
   int batch_size = 0;
   int memory_size = 0;
   double learning_rate = 0;
+  // The reference's cross-check and the budget of the p × p methods (method_plan.hpp).
+  int cross_check_max_params = static_cast<int>(ReferenceOptions{}.cross_check_max_params);
+  int dense_every_update_max_params = static_cast<int>(DenseBudget{}.every_update_max_params);
+  int dense_every = DenseBudget{}.every;
+  int dense_max_params = static_cast<int>(DenseBudget{}.max_params);
+  double memory_budget_gib = 0;
 
   static constexpr auto fields() {
     using solvers::at_least, solvers::field, solvers::greater_than;
@@ -56,17 +64,33 @@ struct RunSettings {
         field("batch_size", &R::batch_size, at_least(0), "minibatch size n"),
         field("memory_size", &R::memory_size, at_least(0), "replay memory capacity"),
         field("learning_rate", &R::learning_rate, at_least(0), "the agent's initial step size"),
+        field("cross_check_max_params", &R::cross_check_max_params, at_least(0),
+              "the p x p eigendecomposition cross-check ran up to this many parameters"),
+        field("dense_every_update_max_params", &R::dense_every_update_max_params, at_least(0),
+              "exact p x p methods ran at every compared update up to this many parameters"),
+        field("dense_every", &R::dense_every, at_least(1),
+              "above it, on every dense_every-th compared update"),
+        field("dense_max_params", &R::dense_max_params, at_least(0),
+              "exact p x p methods were skipped above this many parameters"),
+        field("memory_budget_gib", &R::memory_budget_gib, at_least(0),
+              "memory a p x p method may take (0: half of physical memory)"),
     };
   }
 };
 
-/// The settings plus cpu_model, git_revision, library_versions, and the run's totals (updates
-/// compared, wall_seconds; null while the run is going).
-nlohmann::ordered_json run_json(const RunSettings& settings, std::optional<std::int64_t> updates,
+/// The study options of the settings: Krylov settings, seed, cross-check and dense budget.
+StudyOptions study_options(const RunSettings& settings);
+
+/// The settings plus cpu_model, git_revision, library_versions, the plan (method_schedule: each
+/// method's schedule, every and reason; cross_check: enabled and reason) and the run's totals
+/// (updates compared, wall_seconds; null while the run is going).
+nlohmann::ordered_json run_json(const RunSettings& settings, const StudyPlan& plan,
+                                std::optional<std::int64_t> updates,
                                 std::optional<double> wall_seconds);
 
 /// Reads the settings back from a run.json: every setting must be present with its type and in
 /// its range ("replay" only in replay mode), and every other key must be one run_json writes.
+/// The budget settings, which runs before them did not write, take their defaults when absent.
 /// Throws std::invalid_argument naming the key otherwise.
 RunSettings run_settings_from_json(const nlohmann::json& j);
 

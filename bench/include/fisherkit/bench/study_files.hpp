@@ -13,11 +13,11 @@ namespace fisherkit::bench {
 
 inline constexpr std::string_view per_update_header =
     "update,episode,method,step_norm,angle_to_exact,relative_residual,iterations,"
-    "operator_applications,seconds";
+    "operator_applications,seconds,angle_to_cross_check";
 inline constexpr std::string_view eigen_header =
     "update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,lambda_max_paper,"
     "power_operator_applications,lanczos_operator_applications,paper_operator_applications,"
-    "exact_step_norm";
+    "exact_step_norm,lambda_max_cross_check,cross_check_step_difference";
 
 /// Writes per_update.csv and eigen.csv in a folder (created if missing; files truncated).
 /// Doubles with %.17g; a non-finite value is written as nan / inf (pandas reads both).

@@ -21,12 +21,14 @@ struct MethodMetrics {
   int iterations = 0;            ///< Krylov iterations; 0 for direct methods
   std::int64_t operator_applications = 0;  ///< Fisher products F v (or J v + Jᵀ u pairs)
   double seconds = 0;  ///< wall time of the solve including what the method builds
+  /// Radians between x and the p × p eigendecomposition's step; NaN without the cross-check.
+  double angle_to_cross_check = 0;
 };
 
 /// The largest eigenvalue of the undamped F by each estimator (a row of eigen.csv).
 struct EigenMetrics {
   double damping = 0;
-  double lambda_max_exact = 0;    ///< from the symmetric eigendecomposition of F
+  double lambda_max_exact = 0;    ///< s μmax from the eigendecomposition of the Gram J Jᵀ
   double lambda_max_power = 0;    ///< power iteration
   double lambda_max_lanczos = 0;  ///< Lanczos
   double lambda_max_paper = 0;    ///< gradient ascent on the Rayleigh quotient (Appendix C)
@@ -34,6 +36,10 @@ struct EigenMetrics {
   std::int64_t lanczos_operator_applications = 0;
   std::int64_t paper_operator_applications = 0;
   double exact_step_norm = 0;  ///< ‖x*‖ of the reference step
+  /// The p × p eigendecomposition of F: its λmax, and ‖x* − x_eig‖ / ‖x_eig‖ between the two
+  /// reference steps; NaN without the cross-check.
+  double lambda_max_cross_check = 0;
+  double cross_check_step_difference = 0;
 };
 
 struct UpdateReport {
