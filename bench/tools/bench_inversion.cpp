@@ -61,11 +61,11 @@ struct Cli {
 
 // Each environment's default study. CartPole-v0's is the paper's (100 episodes, every update), and
 // CartPole-v1 (the same preset, its episodes as short this early in training) keeps it. Acrobot's
-// episodes run to their 500-step limit and LunarLander's network is 80 times CartPole's, so those
+// episodes run to hundreds of steps and LunarLander's network is 80 times CartPole's, so those
 // train for fewer episodes and compare fewer updates (--every), so that a default study finishes
 // within 15 minutes on this project's 2-core machine under load (bench/README.md gives the times
 // measured). At Acrobot the exact p x p methods' O(p^3) solves dominate (on every 10th compared
-// update, method_plan.hpp); at LunarLander the training does.
+// update, method_plan.hpp: about a minute per update they run at); at LunarLander the training.
 struct StudyDefaults {
   std::string_view env;
   int episodes;
@@ -74,8 +74,8 @@ struct StudyDefaults {
 constexpr StudyDefaults kStudyDefaults[] = {
     {"CartPole-v0", 100, 1},
     {"CartPole-v1", 100, 1},
-    {"Acrobot-v1", 10, 250},
-    {"LunarLander-v2", 20, 50},
+    {"Acrobot-v1", 10, 100},
+    {"LunarLander-v2", 20, 25},
 };
 
 const StudyDefaults& study_defaults(std::string_view env) {
