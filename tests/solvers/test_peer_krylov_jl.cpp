@@ -315,9 +315,12 @@ TEST_P(KrylovJlNormalEquations, FirstKindGivesTheMinimumNormLeastSquaresSolution
   EXPECT_LE((r.x - xmin).norm(), 1e-6 * xmin.norm());
 }
 
-TEST_P(KrylovJlNormalEquations, SecondKindGivesTheMinimumNormSolution) {
+// A y = b of the second kind, x = Aᵀ y: for underdetermined A only, as in Krylov.jl.
+class KrylovJlUnderdetermined : public KrylovJlNormalEquations {};
+
+TEST_P(KrylovJlUnderdetermined, SecondKindGivesTheMinimumNormSolution) {
   const Rectangular s = GetParam().make();
-  if (s.a.rows() >= s.a.cols()) GTEST_SKIP() << "A y = b of the second kind: underdetermined only";
+  ASSERT_LT(s.a.rows(), s.a.cols());
   const Matrix aat = s.a * s.a.transpose();
   const SolveResult r = minres_qlp(make_operator(aat), s.b);
   EXPECT_TRUE(r.ok()) << to_string(r.status) << ": " << r.message;
@@ -328,13 +331,18 @@ TEST_P(KrylovJlNormalEquations, SecondKindGivesTheMinimumNormSolution) {
   EXPECT_LE((x - xmin).norm(), 1e-6 * xmin.norm());
 }
 
+const NormalCase kUnderConsistent{"under_consistent", [] { return ratio_consistent(10, 25); }};
+const NormalCase kUnderInconsistent{"under_inconsistent", [] { return ones_inconsistent(10, 25); }};
+
 INSTANTIATE_TEST_SUITE_P(
     TestUtils, KrylovJlNormalEquations,
-    ::testing::Values(NormalCase{"under_consistent", [] { return ratio_consistent(10, 25); }},
-                      NormalCase{"under_inconsistent", [] { return ones_inconsistent(10, 25); }},
+    ::testing::Values(kUnderConsistent, kUnderInconsistent,
                       NormalCase{"square_consistent", [] { return ratio_consistent(10, 10); }},
                       NormalCase{"over_consistent", [] { return ratio_consistent(25, 10); }},
                       NormalCase{"over_inconsistent", [] { return ones_inconsistent(25, 10); }}),
     [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(TestUtils, KrylovJlUnderdetermined,
+                         ::testing::Values(kUnderConsistent, kUnderInconsistent),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

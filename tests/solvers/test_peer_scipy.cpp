@@ -149,8 +149,9 @@ TEST_P(ScipyIterative, PrecondDummy) {
 // test_precond_inverse (poisson1d and poisson2d): M = A⁻¹ makes the solve "nearly instant",
 // `assert matvec_count[0] <= 3`, the products of x0 = 0 and of the iterations. SciPy computes no
 // residual at exit, so the direct check at exit (verify_at_exit) is off here.
-TEST_P(ScipyIterative, PrecondInverseIsNearlyInstant) {
-  if (c().name != "poisson1d" && c().name != "poisson2d") GTEST_SKIP() << "poisson cases only";
+class ScipyPoissonIterative : public ScipyIterative {};
+
+TEST_P(ScipyPoissonIterative, PrecondInverseIsNearlyInstant) {
   const Eigen::LDLT<Matrix> inverse(c().a);
   const Preconditioner m = [&inverse](ConstVectorRef r, VectorRef z) { z = inverse.solve(r); };
   const SolverRun run =
@@ -166,11 +167,23 @@ TEST_P(ScipyIterative, X0EqualsMb) {  // test_x0_equals_Mb: x0 = 'Mb' = b (no pr
   assert_success(c().a, run.result.x, c().b, 1e-8);
 }
 
+std::string iterative_case_name(
+    const ::testing::TestParamInfo<std::pair<IterativeCase, Solver>>& info) {
+  return info.param.first.name + (info.param.second == Solver::minres ? "_minres" : "_cg");
+}
+
+std::vector<std::pair<IterativeCase, Solver>> poisson_cases() {
+  std::vector<std::pair<IterativeCase, Solver>> out;
+  for (auto& c : iterative_cases())
+    if (c.first.name == "poisson1d" || c.first.name == "poisson2d") out.push_back(c);
+  return out;
+}
+
 INSTANTIATE_TEST_SUITE_P(IterativeParams, ScipyIterative, ::testing::ValuesIn(iterative_cases()),
-                         [](const auto& info) {
-                           return info.param.first.name +
-                                  (info.param.second == Solver::minres ? "_minres" : "_cg");
-                         });
+                         iterative_case_name);
+// SciPy runs test_precond_inverse on its Poisson cases only.
+INSTANTIATE_TEST_SUITE_P(IterativeParams, ScipyPoissonIterative,
+                         ::testing::ValuesIn(poisson_cases()), iterative_case_name);
 
 class ScipySolver : public ::testing::TestWithParam<Solver> {};
 
