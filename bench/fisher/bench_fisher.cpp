@@ -3,9 +3,11 @@
 // Arguments: {network index, n}. Counters: params p, rows n·k of J.
 
 #include "fisherkit/fisher/fisher_operator.hpp"
+#include "fisherkit/fisher/fisher_source.hpp"
 #include "fisherkit/fisher/jacobian.hpp"
 #include "fisherkit/fisher/mlp.hpp"
 #include "fisherkit/solvers/low_rank_factor.hpp"
+#include "fisherkit/solvers/method_registry.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -159,6 +161,30 @@ void BM_JacobianThenGram(benchmark::State& state) {
   set_counters(state, p);
 }
 
+// One natural-gradient step (F + d I) x = g from (θ, S, g, d), as the agent's stepper takes it:
+// the forward pass, then whatever the method builds (explicit J and F for cholesky, the Gram for
+// woodbury, nothing for cg) and the solve. d = 6 and CG at rtol 1e-4, maxit 50: the default
+// study's settings.
+void BM_Step(benchmark::State& state, const char* method_name) {
+  Problem p(static_cast<int>(state.range(0)), state.range(1));
+  const Vector g = p.v;
+  solvers::MethodSettings settings;
+  settings.rtol = 1e-4;
+  settings.maxit = 50;
+  settings.verify_at_exit = false;
+  const auto method = solvers::method(method_name).make(settings);
+  solvers::SolveResult result;
+  for (auto _ : state) {
+    const FisherOperator f(p.net, p.theta, p.states);
+    FisherSource source(f);
+    method->solve(source, g, 6.0, result);
+    benchmark::DoNotOptimize(result.x.data());
+  }
+  if (!result.ok()) state.SkipWithError(("solve failed: " + result.message).c_str());
+  state.counters["iterations"] = result.stats.iterations;
+  set_counters(state, p);
+}
+
 void network_grid(benchmark::internal::Benchmark* b) {
   b->ArgNames({"net", "n"});
   for (int net = 0; net < 3; ++net)
@@ -175,6 +201,15 @@ BENCHMARK(BM_FisherVectorWithForward)->Apply(network_grid);
 BENCHMARK(BM_ExplicitJacobian)->Apply(network_grid);
 BENCHMARK(BM_LayerwiseGram)->Apply(network_grid);
 BENCHMARK(BM_JacobianThenGram)->Apply(network_grid);
+BENCHMARK_CAPTURE(BM_Step, cg, "cg")->Apply(network_grid);
+BENCHMARK_CAPTURE(BM_Step, woodbury, "woodbury")->Apply(network_grid);
+// An explicit p × p F is for the small network only (4,803² doubles and a dense Cholesky of them
+// would take seconds per step).
+BENCHMARK_CAPTURE(BM_Step, cholesky, "cholesky")
+    ->ArgNames({"net", "n"})
+    ->Args({0, 32})
+    ->Args({0, 128})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

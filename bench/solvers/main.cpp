@@ -2,6 +2,7 @@
 #include "fisher_log_benchmarks.hpp"
 #include "fisherkit/bench/run_info.hpp"
 #include "fisherkit/solvers/versions.hpp"
+#include "system_benchmarks.hpp"
 
 #include <benchmark/benchmark.h>
 #include <dlfcn.h>
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
                               fisherkit::bench::library_versions()["hdf5"].get<std::string>());
   // --fisher-log FILE.h5 [--snapshots 0,5,9]: the solvers on operators logged from training.
   if (!fisherkit::bench::register_fisher_log_benchmarks(&argc, argv)) return 2;
+  // --system DIR [--system-rtol R]: the methods on a Matrix Market system (A.mtx, b.mtx).
+  if (!fisherkit::bench::register_system_benchmarks(&argc, argv)) return 2;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -1,6 +1,6 @@
 # One test executable per file: test_<name>.cpp -> tests/bench_<name>.
 # The tests of the Google Benchmark suites need them built (FISHERKIT_BUILD_BENCHMARKS).
-set(FISHERKIT_SUITE_TESTS test_bench_solvers.cpp test_benchmark_suites.cpp)
+set(FISHERKIT_SUITE_TESTS test_bench_solvers.cpp test_benchmark_suites.cpp test_peers.cpp)
 file(GLOB FISHERKIT_BENCH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${FISHERKIT_BENCH_TESTS})
   get_filename_component(file ${src} NAME)
@@ -17,5 +17,6 @@ add_dependencies(bench_bench_inversion bench_inversion ngdqn)
 if(TARGET bench_solvers)
   add_dependencies(bench_bench_solvers bench_solvers ngdqn)
   add_dependencies(bench_benchmark_suites bench_solvers bench_fisher bench_envs)
+  add_dependencies(bench_peers bench_solvers bench_fisher)
 endif()
 add_dependencies(bench_refused_inputs_keep_outputs bench_inversion ngdqn analyze)
