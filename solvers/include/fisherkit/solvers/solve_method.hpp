@@ -36,12 +36,12 @@ struct KrylovSettings {
 /// Throws std::invalid_argument naming every field of k out of its range.
 void validate(const KrylovSettings& k);
 
-/// What a method's factory reads. Iterative settings are ignored by the exact methods and the
-/// other way round.
+/// What a method's factory reads. Iterative settings are ignored by the exact and approximate
+/// methods and the other way round.
 struct MethodSettings {
   double rtol = 1e-4;          ///< Krylov: relative tolerance (> 0)
   std::optional<int> maxit;    ///< Krylov: iteration cap (default 4n MINRES-QLP, 2n CG)
-  bool verify_at_exit = true;  ///< Krylov: recompute ‖b − (A + dI) x‖ at exit (two products)
+  bool verify_at_exit = true;  ///< Krylov, K-FAC: recompute ‖b − (A + dI) x‖ at exit (products)
   int refinement_steps = 0;    ///< woodbury: steps of iterative refinement
   Vector x0;                   ///< Krylov: warm start (empty: x0 = 0)
   /// MINRES-QLP's limits (MinresQlpOptions): unset keeps the solver's defaults.
@@ -74,7 +74,7 @@ class SolveMethod {
   /// Solves (A + d I) x = b into result (its storage reused). std::invalid_argument when the
   /// system provides none of the inputs the method accepts, or on misuse (sizes, d < 0).
   /// result.stats.seconds covers the whole call, including what the method asks the source to
-  /// build (the explicit matrix, J, the Gram).
+  /// build (the explicit matrix, J, the Gram, the diagonal, the Kronecker factors).
   virtual void solve(SystemSource& system, ConstVectorRef b, double damping,
                      SolveResult& result) = 0;
 
@@ -96,14 +96,25 @@ struct MethodInfo {
   bool singular_ok = false;             ///< solves singular A + d I (minimum-length solution)
   bool needs_positive_damping = false;  ///< refuses d = 0 whatever A
   std::unique_ptr<SolveMethod> (*make)(const MethodSettings& settings) = nullptr;
+  /// Solves a model of A (K-FAC's Kronecker factors) exactly rather than A itself: neither exact
+  /// nor converging to a tolerance (exact is false, rtol and maxit are ignored).
+  bool approximate = false;
 
   bool accepts(Input i) const {
     for (Input x : inputs)
       if (x == i) return true;
     return false;
   }
+  /// True when the system provides one of the method's inputs (solve() would not refuse it).
+  bool runs_on(const SystemSource& system) const {
+    for (Input x : inputs)
+      if (system.provides(x)) return true;
+    return false;
+  }
   /// True when the method runs on products alone.
   bool matrix_free() const { return inputs.size() == 1 && inputs.front() == Input::products; }
+  /// True for the Krylov methods: they stop at rtol or maxit and take a warm start.
+  bool iterative() const { return !exact && !approximate; }
 };
 
 }  // namespace fisherkit::solvers

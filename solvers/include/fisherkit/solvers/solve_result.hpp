@@ -19,6 +19,7 @@ enum class Status {
   solved_eps,             ///< Ax = b to machine precision (flag 3)
   least_squares_rtol,     ///< minimum-length least-squares solution to rtol (flag 2)
   least_squares_eps,      ///< minimum-length least-squares solution to eps (flag 4)
+  approximate,            ///< x solves the method's model of A + d I exactly (K-FAC), not A + d I
   xnorm_limit,            ///< ‖x‖ reached maxxnorm (flag 6)
   acond_limit,            ///< the condition estimate reached Acondlim (flag 7)
   max_iterations,         ///< iteration cap reached (flag 8)
@@ -38,6 +39,7 @@ constexpr std::string_view to_string(Status s) {
     case Status::solved_eps: return "solved_eps";
     case Status::least_squares_rtol: return "least_squares_rtol";
     case Status::least_squares_eps: return "least_squares_eps";
+    case Status::approximate: return "approximate";
     case Status::xnorm_limit: return "xnorm_limit";
     case Status::acond_limit: return "acond_limit";
     case Status::max_iterations: return "max_iterations";
@@ -52,7 +54,9 @@ constexpr std::string_view to_string(Status s) {
 }
 
 /// True when x is a solution: exact, to tolerance, minimum-length least squares, b = 0, or an
-/// eigenvector right-hand side (x = b / λ is then exact).
+/// eigenvector right-hand side (x = b / λ is then exact) — or, for an approximate method
+/// (MethodInfo::approximate), the step it promises: the exact solution of its model of A + d I,
+/// which is what a caller of such a method asked for.
 constexpr bool found_solution(Status s) {
   switch (s) {
     case Status::zero_rhs:
@@ -60,7 +64,8 @@ constexpr bool found_solution(Status s) {
     case Status::solved_rtol:
     case Status::solved_eps:
     case Status::least_squares_rtol:
-    case Status::least_squares_eps: return true;
+    case Status::least_squares_eps:
+    case Status::approximate: return true;
     default: return false;
   }
 }

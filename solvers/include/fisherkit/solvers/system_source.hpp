@@ -1,9 +1,11 @@
 #pragma once
 // What a solve method may ask of the system (A + d I) x = b it is handed. Methods differ in what
 // they need — products A v (Krylov), the explicit A (dense), a factor J with A = s JᵀJ (CHOLMOD),
-// or J through products and its Gram matrix J Jᵀ (Woodbury) — and sources differ in what they can
-// give: a Matrix Market file holds A or J, a Fisher operator (fisher::FisherSystem) gives all four.
-// A source builds what it is asked for on request, so a method's cost includes what it builds.
+// J through products and its Gram matrix J Jᵀ (Woodbury), A's diagonal (Jacobi-preconditioned
+// Krylov) or Kronecker factors of A's diagonal blocks (K-FAC) — and sources differ in what they
+// can give: a Matrix Market file holds A or J (and so A's diagonal), a Fisher operator
+// (fisher::FisherSource) gives all six. A source builds what it is asked for on request, so a
+// method's cost includes what it builds.
 
 #include "fisherkit/solvers/linear_operator.hpp"
 
@@ -11,18 +13,21 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace fisherkit::solvers {
 
 enum class Input {
-  products,  ///< y = A x, matrix-free
-  matrix,    ///< the explicit symmetric A
-  factor,    ///< the explicit J of A = s JᵀJ
-  gram,      ///< J through J v, Jᵀ u and the Gram J Jᵀ (J never formed)
+  products,   ///< y = A x, matrix-free
+  matrix,     ///< the explicit symmetric A
+  factor,     ///< the explicit J of A = s JᵀJ
+  gram,       ///< J through J v, Jᵀ u and the Gram J Jᵀ (J never formed)
+  diagonal,   ///< the diagonal of A (with the products, which every source gives)
+  kronecker,  ///< Kronecker factors of A's diagonal blocks (KroneckerBlock), a model of A
 };
 
-inline constexpr std::array<Input, 4> all_inputs = {Input::products, Input::matrix, Input::factor,
-                                                    Input::gram};
+inline constexpr std::array<Input, 6> all_inputs = {
+    Input::products, Input::matrix, Input::factor, Input::gram, Input::diagonal, Input::kronecker};
 
 constexpr std::string_view to_string(Input i) {
   switch (i) {
@@ -30,9 +35,23 @@ constexpr std::string_view to_string(Input i) {
     case Input::matrix: return "the explicit matrix A";
     case Input::factor: return "the factor J of A = s JᵀJ";
     case Input::gram: return "J through products and its Gram J Jᵀ";
+    case Input::diagonal: return "the diagonal of A";
+    case Input::kronecker: return "Kronecker factors of A's diagonal blocks";
   }
   return "unknown";
 }
+
+/// One diagonal block of A modelled as a Kronecker product, the way K-FAC models a layer's block
+/// of a Fisher matrix. The block's unknowns, arranged as the r × c matrix V (r = g.rows(),
+/// c = a.rows()) with V(i, j) = x[index[i + j·r]], are coupled by A ≈ a ⊗ g in the column-major
+/// vectorisation of V, so that (a ⊗ g) vec(V) = vec(g V a). The index map lets a source keep its
+/// own parameter layout (a network's row-major weights with the bias apart, say): the method
+/// never assumes one.
+struct KroneckerBlock {
+  Matrix a;                         ///< c × c symmetric positive semidefinite: couples V's columns
+  Matrix g;                         ///< r × r symmetric positive semidefinite: couples V's rows
+  std::vector<Eigen::Index> index;  ///< r·c positions in x, column-major over V
+};
 
 /// A system's matrix as a method may ask for it. Every source gives size() and the products; the
 /// others are given where provides() says so (otherwise they throw std::logic_error).
@@ -54,6 +73,11 @@ class SystemSource {
   virtual void factor_multiply(ConstVectorRef, VectorRef) { throw missing(Input::gram); }
   virtual void factor_multiply_transpose(ConstVectorRef, VectorRef) { throw missing(Input::gram); }
   virtual void gram(Matrix&) { throw missing(Input::gram); }
+  /// Input::diagonal: A's diagonal into d (resized to size()).
+  virtual void diagonal(Vector&) { throw missing(Input::diagonal); }
+  /// Input::kronecker: the blocks, which together cover every unknown exactly once (the vector's
+  /// storage is reused from call to call).
+  virtual void kronecker_factors(std::vector<KroneckerBlock>&) { throw missing(Input::kronecker); }
 
  protected:
   static std::logic_error missing(Input i) {
@@ -67,9 +91,12 @@ class MatrixSystem final : public SystemSource {
   explicit MatrixSystem(const Matrix& a) : a_(&a) {}
   MatrixSystem(Matrix&&) = delete;  // the matrix must outlive the view
   Eigen::Index size() const override { return a_->rows(); }
-  bool provides(Input i) const override { return i == Input::products || i == Input::matrix; }
+  bool provides(Input i) const override {
+    return i == Input::products || i == Input::matrix || i == Input::diagonal;
+  }
   void apply(ConstVectorRef x, VectorRef y) override { y.noalias() = (*a_) * x; }
   const Matrix& matrix() override { return *a_; }
+  void diagonal(Vector& d) override { d = a_->diagonal(); }
 
  private:
   const Matrix* a_;
@@ -84,7 +111,8 @@ class FactorSystem final : public SystemSource {
         scale_(average_ ? 1.0 / static_cast<double>(j.rows()) : scale) {}
   FactorSystem(Matrix&&, double = 0) = delete;
   Eigen::Index size() const override { return j_->cols(); }
-  bool provides(Input) const override { return true; }
+  // A bare J has no layer structure to factor.
+  bool provides(Input i) const override { return i != Input::kronecker; }
   void apply(ConstVectorRef x, VectorRef y) override {
     // The average 1/m is applied as a division, the way (1/m) JᵀJ is usually written out.
     if (average_) {
@@ -115,6 +143,14 @@ class FactorSystem final : public SystemSource {
     g.setZero(j_->rows(), j_->rows());
     g.selfadjointView<Eigen::Lower>().rankUpdate(*j_);
     g.triangularView<Eigen::StrictlyUpper>() = g.transpose();
+  }
+  /// s times J's squared column norms, without forming A.
+  void diagonal(Vector& d) override {
+    if (average_) {
+      d = j_->colwise().squaredNorm().transpose() / static_cast<double>(j_->rows());
+    } else {
+      d = j_->colwise().squaredNorm().transpose() * scale_;
+    }
   }
 
  private:
