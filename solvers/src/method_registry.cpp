@@ -1,20 +1,27 @@
 #include "fisherkit/solvers/method_registry.hpp"
 
-#include <array>
 #include <stdexcept>
 
 namespace fisherkit::solvers {
 
 // Each method's entry lives in its own file under methods/.
-extern const MethodInfo minres_qlp_method, cg_method, gauss_jordan_method, cholesky_method,
-    cholmod_method, woodbury_method, eigen_method;
+extern const MethodInfo minres_qlp_method, cg_method, minres_qlp_jacobi_method, cg_jacobi_method,
+    kfac_method, gauss_jordan_method, cholesky_method, cholmod_method, woodbury_method,
+    eigen_method;
 
 namespace {
-// The registry: one line per method, in the order tables and reports list them.
-const std::array<const MethodInfo*, 7> kMethods = {
-    &minres_qlp_method,  //
-    &cg_method,          //
-    &gauss_jordan_method, &cholesky_method, &cholmod_method, &woodbury_method, &eigen_method,
+// The registry: one line per method, in the order tables and reports list them (Krylov, then
+// exact).
+const MethodInfo* const kMethods[] = {
+    &minres_qlp_method,         //
+    &cg_method,                 //
+    &minres_qlp_jacobi_method,  //
+    &cg_jacobi_method,          //
+    &gauss_jordan_method,
+    &cholesky_method,
+    &cholmod_method,
+    &woodbury_method,
+    &eigen_method,
 };
 }  // namespace
 
