@@ -11,12 +11,13 @@ extern const MethodInfo minres_qlp_method, cg_method, minres_qlp_jacobi_method, 
 
 namespace {
 // The registry: one line per method, in the order tables and reports list them (Krylov, then
-// exact).
+// approximate, then exact).
 const MethodInfo* const kMethods[] = {
     &minres_qlp_method,         //
     &cg_method,                 //
     &minres_qlp_jacobi_method,  //
     &cg_jacobi_method,          //
+    &kfac_method,               //
     &gauss_jordan_method,
     &cholesky_method,
     &cholmod_method,
