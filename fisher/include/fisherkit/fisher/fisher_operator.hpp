@@ -8,6 +8,9 @@
 #include "fisherkit/fisher/mlp.hpp"
 #include "fisherkit/solvers/linear_operator.hpp"
 #include "fisherkit/solvers/low_rank_factor.hpp"
+#include "fisherkit/solvers/system_source.hpp"
+
+#include <vector>
 
 namespace fisherkit::fisher {
 
@@ -61,6 +64,10 @@ class FisherOperator {
   Matrix explicit_matrix() const;
   /// J Jᵀ (n·k × n·k) computed layer by layer without forming J.
   void gram(Matrix& g) const;
+  /// diag(F) from per-sample Jacobian squares, layer by layer (fisher_blocks.hpp); J not formed.
+  void diagonal(Vector& d) const;
+  /// The K-FAC factors of F's layer blocks (fisher_blocks.hpp), one block per layer.
+  void kronecker_factors(std::vector<solvers::KroneckerBlock>& blocks) const;
   /// J as a solvers::LowRankFactor (views this operator: it must outlive the factor).
   FisherFactor factor() const;
 

@@ -1,7 +1,8 @@
 #pragma once
 // A Fisher operator as a solvers::SystemSource: every solve method can run on it. Products are
 // one JVP and one VJP; the explicit F, the explicit J and the layer-wise Gram are built on the
-// first request (inside the requesting method's timing) and J is never formed for the Gram.
+// first request (inside the requesting method's timing) and J is never formed for the Gram, the
+// diagonal or the K-FAC factors (fisher_blocks.hpp).
 
 #include "fisherkit/fisher/fisher_operator.hpp"
 #include "fisherkit/solvers/system_source.hpp"
@@ -32,6 +33,10 @@ class FisherSource final : public solvers::SystemSource {
     op_->jacobian_transpose_times(u, v);
   }
   void gram(Matrix& g) override { op_->gram(g); }
+  void diagonal(Vector& d) override { op_->diagonal(d); }
+  void kronecker_factors(std::vector<solvers::KroneckerBlock>& blocks) override {
+    op_->kronecker_factors(blocks);
+  }
 
   const FisherOperator& fisher() const { return *op_; }
 
