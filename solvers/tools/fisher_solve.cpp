@@ -43,11 +43,29 @@ struct Arguments {
 std::string flag_for(fs::Input i) {
   switch (i) {
     case fs::Input::products:
-    case fs::Input::matrix: return "--matrix A.mtx (or --factor J.mtx)";
+    case fs::Input::matrix:
+    case fs::Input::diagonal: return "--matrix A.mtx (or --factor J.mtx)";
     case fs::Input::factor:
     case fs::Input::gram: return "--factor J.mtx (A = (1/m) J^T J)";
+    case fs::Input::kronecker:
+      return "the Kronecker factors of a network's layer blocks, which no Matrix Market file "
+             "holds (bench_inversion and ngdqn train give them)";
   }
   return "";
+}
+
+// Whether the file given holds what a method works from: A (and so its products and diagonal),
+// or J, which gives A too. Neither has a network's layers to factor.
+bool file_gives(bool factor_file, fs::Input i) {
+  switch (i) {
+    case fs::Input::products:
+    case fs::Input::matrix:
+    case fs::Input::diagonal: return true;
+    case fs::Input::factor:
+    case fs::Input::gram: return factor_file;
+    case fs::Input::kronecker: return false;
+  }
+  return false;
 }
 
 fs::MethodSettings settings_of(const Arguments& args, const Vector& x0) {
@@ -87,22 +105,26 @@ int main(int argc, char** argv) {
   app.add_option("--rhs", args.rhs, "b (Matrix Market n x 1 array)")->required();
   app.add_option("--damping", args.damping, "d >= 0 in (A + d I) (woodbury: d > 0)")
       ->default_val(0.0);
-  app.add_option("--rtol", args.rtol, "relative tolerance of minres-qlp and cg")
+  app.add_option("--rtol", args.rtol,
+                 "relative tolerance of the Krylov solvers (minres-qlp, cg, *-jacobi)")
       ->default_val(1e-10)
       ->check(CLI::PositiveNumber);
-  app.add_option("--maxit", args.maxit, "iteration cap of minres-qlp and cg (default 4n / 2n)")
+  app.add_option("--maxit", args.maxit,
+                 "iteration cap of the Krylov solvers (default 4n minres-qlp, 2n cg)")
       ->check(CLI::PositiveNumber);
   app.add_option("--maxxnorm", args.maxxnorm,
-                 "minres-qlp: stop when the estimate of ||x|| exceeds this (default: the solver's)")
+                 "minres-qlp(-jacobi): stop when the estimate of ||x|| exceeds this (default: the "
+                 "solver's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--acondlim", args.acondlim,
+                 "minres-qlp(-jacobi): stop when the condition estimate exceeds this (default: the "
+                 "solver's)")
       ->check(CLI::PositiveNumber);
   app.add_option(
-         "--acondlim", args.acondlim,
-         "minres-qlp: stop when the condition estimate exceeds this (default: the solver's)")
+         "--trancond", args.trancond,
+         "minres-qlp(-jacobi): switch from MINRES to QLP steps past this condition estimate")
       ->check(CLI::PositiveNumber);
-  app.add_option("--trancond", args.trancond,
-                 "minres-qlp: switch from MINRES to QLP steps past this condition estimate")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--x0", args.x0, "warm start for minres-qlp and cg (Matrix Market n x 1)");
+  app.add_option("--x0", args.x0, "warm start for the Krylov solvers (Matrix Market n x 1)");
   app.add_option("--out", args.out, "where to write x (Matrix Market n x 1 array, %.17g)")
       ->required();
   app.add_option("--summary", args.summary, "where to write a JSON summary");
@@ -123,16 +145,21 @@ int main(int argc, char** argv) {
     return bad_input("give exactly one of --matrix A.mtx and --factor J.mtx");
   }
   const fs::MethodInfo& method = fs::method(args.solver);
-  // A matrix file gives products and A; a factor file gives all four inputs.
-  if (!args.matrix.empty() && !method.accepts(fs::Input::products) &&
-      !method.accepts(fs::Input::matrix)) {
+  const bool given = [&] {
+    for (fs::Input i : method.inputs)
+      if (file_gives(!args.factor.empty(), i)) return true;
+    return false;
+  }();
+  if (!given) {
     return bad_input("--solver " + args.solver + " needs " + flag_for(method.inputs.front()));
   }
-  if (method.exact && !args.x0.empty()) {
+  if (!method.iterative() && !args.x0.empty()) {
     return bad_input("--x0 applies to the iterative solvers only");
   }
-  if (args.solver != "minres-qlp" && (args.maxxnorm || args.acondlim || args.trancond)) {
-    return bad_input("--maxxnorm, --acondlim and --trancond apply to minres-qlp only");
+  const bool minres_qlp = args.solver.rfind("minres-qlp", 0) == 0;
+  if (!minres_qlp && (args.maxxnorm || args.acondlim || args.trancond)) {
+    return bad_input(
+        "--maxxnorm, --acondlim and --trancond apply to minres-qlp and minres-qlp-jacobi only");
   }
   if (!std::isfinite(args.damping) || args.damping < 0) {
     return bad_input("--damping must be finite and >= 0");
@@ -227,7 +254,7 @@ int main(int argc, char** argv) {
          {{"matrix", args.matrix}, {"factor", args.factor}, {"rhs", args.rhs}, {"x0", args.x0}}},
         {"versions", {{"eigen", fs::eigen_version()}, {"suitesparse", fs::suitesparse_version()}}},
     };
-    if (!method.exact) {
+    if (method.iterative()) {
       summary["rtol"] = args.rtol;
       if (args.maxit) summary["maxit"] = *args.maxit;
       if (args.maxxnorm) summary["maxxnorm"] = *args.maxxnorm;

@@ -43,7 +43,8 @@ class FisherSolve : public ::testing::Test {
 TEST_F(FisherSolve, SolvesAGoldenSystemWithEverySolverAndWritesARoundTrippingX) {
   const std::string c = "c01_spd_well_n50";
   const Vector xstar = read_matrix_market_vector(golden(c, "x.mtx"));
-  for (const char* solver : {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "eigen"}) {
+  for (const char* solver : {"minres-qlp", "cg", "minres-qlp-jacobi", "cg-jacobi", "cholesky",
+                             "gauss-jordan", "cholmod", "eigen"}) {
     SCOPED_TRACE(solver);
     const auto r =
         run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") + " --solver " +
@@ -109,7 +110,7 @@ TEST_F(FisherSolve, MinresQlpLimitsAreOptionsRecordedInTheSummary) {
   fs::remove(path("x.mtx"));
   const auto cg = run(args + " --solver cg --maxxnorm 1e20");
   EXPECT_EQ(cg.exit_code, 2) << cg.err;
-  EXPECT_THAT(cg.err, HasSubstr("minres-qlp only"));
+  EXPECT_THAT(cg.err, HasSubstr("minres-qlp and minres-qlp-jacobi only"));
   EXPECT_FALSE(fs::exists(path("x.mtx")));
 }
 
@@ -156,7 +157,8 @@ TEST_F(FisherSolve, AWarmStartWithTheExactSolutionNeedsNoIterations) {
 
 TEST_F(FisherSolve, NanInTheMatrixIsBadInputWithExitTwo) {
   const std::string c = "c10a_nan_in_A";
-  for (const char* solver : {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "eigen"}) {
+  for (const char* solver : {"minres-qlp", "cg", "minres-qlp-jacobi", "cg-jacobi", "cholesky",
+                             "gauss-jordan", "cholmod", "eigen"}) {
     SCOPED_TRACE(solver);
     const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
                        " --solver " + solver + " --out " + path("x.mtx"));
@@ -196,6 +198,11 @@ TEST_F(FisherSolve, BadOptionsAndFilesGiveExitTwoWithAMessage) {
       {"--factor " + golden("c02_fisher_damped", "J.mtx") + " --rhs " +
            golden("c02_fisher_damped", "b.mtx") + " --solver woodbury" + out,
        "--damping > 0"},
+      // K-FAC needs a network's layer blocks: neither file holds them.
+      {"--matrix " + a + " --rhs " + b + " --solver kfac --damping 1" + out, "Kronecker factors"},
+      {"--factor " + golden("c02_fisher_damped", "J.mtx") + " --rhs " +
+           golden("c02_fisher_damped", "b.mtx") + " --solver kfac --damping 1" + out,
+       "Kronecker factors"},
       {"--matrix " + a + " --rhs " + b + " --solver cholesky --x0 " + b + out, "--x0"},
       {"--matrix " + a + " --rhs " + b + " --solver cg --x0 " + path("short.mtx") + out,
        "x0 has size"},
