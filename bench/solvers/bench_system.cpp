@@ -1,5 +1,5 @@
-// Every explicit-matrix method on one Matrix Market system, timed per solve (nothing is
-// rebuilt between solves but what the method itself rebuilds).
+// Every method that runs on one Matrix Market system (its products, A or its diagonal), timed per
+// solve (nothing is rebuilt between solves but what the method itself rebuilds).
 #include "system_benchmarks.hpp"
 
 #include <fisherkit/solvers/matrix_market.hpp>
@@ -117,9 +117,10 @@ bool register_system_benchmarks(int* argc, char** argv) {
     return false;
   }
   const std::string name = (dir.filename().empty() ? dir.parent_path() : dir).filename().string();
+  const solvers::MatrixSystem gives(ls->a);  // what the system offers a method
   for (const solvers::MethodInfo* m : solvers::methods()) {
     // The system carries its own damping (d = 0 here), so methods that need d > 0 do not apply.
-    if (!m->accepts(solvers::Input::matrix) && !m->matrix_free()) continue;
+    if (!m->runs_on(gives)) continue;
     if (m->needs_positive_damping) continue;
     benchmark::RegisterBenchmark(("system/" + name + "/" + std::string(m->name)).c_str(),
                                  run_system, m, std::shared_ptr<const LoadedSystem>(ls), rtol)

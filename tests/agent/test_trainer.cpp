@@ -182,8 +182,8 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
   int checked = 0;
   t.set_update_observer([&](const UpdateView& v) {
     if (v.update % 20 != 0) return;
-    for (const char* method :
-         {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "woodbury"}) {
+    for (const char* method : {"minres-qlp", "cg", "minres-qlp-jacobi", "cg-jacobi", "cholesky",
+                               "gauss-jordan", "cholmod", "woodbury"}) {
       NaturalGradientSolver s({method, 1e-10, 500});
       fisherkit::solvers::SolveResult r;
       s.solve(v.fisher, v.grad, v.damping, r);
@@ -202,8 +202,9 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
 // reuses across updates (workspaces, CHOLMOD's symbolic analysis) never carries one update's system
 // into the next.
 TEST(NaturalGradientSolver, ASolverKeptAcrossUpdatesSolvesEachUpdatesSystem) {
-  const std::vector<std::string> methods = {"minres-qlp",   "cg",      "cholesky",
-                                            "gauss-jordan", "cholmod", "woodbury"};
+  const std::vector<std::string> methods = {"minres-qlp", "cg",       "minres-qlp-jacobi",
+                                            "cg-jacobi",  "cholesky", "gauss-jordan",
+                                            "cholmod",    "woodbury"};
   std::vector<NaturalGradientSolver> kept;
   for (const auto& m : methods) kept.emplace_back(NaturalGradientSolverOptions{m, 1e-10, 500});
   Trainer t(small("ngdqn-minresqlp"));
@@ -226,6 +227,25 @@ TEST(NaturalGradientSolver, ASolverKeptAcrossUpdatesSolvesEachUpdatesSystem) {
   });
   t.run(5);
   EXPECT_GT(checked, 2);
+}
+
+// K-FAC as the live solver: its model of F comes from the trainer's own forward pass, and every
+// step it takes is finite and a descent direction for the TD loss.
+TEST(NaturalGradientSolver, KfacStepsALiveRunAlongDescentDirections) {
+  Config c = small("ngdqn-minresqlp");
+  c.solver = "kfac";
+  Trainer t(c);
+  int checked = 0;
+  t.set_update_observer([&](const UpdateView& v) {
+    EXPECT_EQ(v.stepper, "kfac");
+    EXPECT_EQ(v.solve.status, fisherkit::solvers::Status::approximate) << v.solve.message;
+    ASSERT_TRUE(v.solve.x.allFinite());
+    EXPECT_GT(v.grad.dot(v.solve.x), 0) << "update " << v.update;
+    EXPECT_EQ(v.solve.stats.iterations, 0);
+    ++checked;
+  });
+  t.run(5);
+  EXPECT_GT(checked, 10);
 }
 
 TEST(NaturalGradientSolver, RejectsUnknownMethodsAndBadOptions) {

@@ -1,5 +1,6 @@
 // bench_inversion end to end on a short run (10 episodes, every 5th update, fixed seed): the files
 // of the analysis contract, what the study must show, the replay of its own log, bad options.
+#include <fisherkit/bench/method.hpp>
 #include <fisherkit/fisher/fisher_log.hpp>
 #include <fisherkit/test_support/readme.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
@@ -12,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -132,8 +134,13 @@ TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
   ASSERT_EQ(live_status, 0);
   const Csv pu = read_csv(live() / "per_update.csv");
   const Csv eig = read_csv(live() / "eigen.csv");
-  const std::vector<std::string> methods{"minres-qlp", "cg",      "gauss-jordan",
-                                         "cholesky",   "cholmod", "woodbury"};
+  // Every registered method but the reference, in registry order.
+  std::vector<std::string> methods;
+  for (fisherkit::bench::Method m : fisherkit::bench::study_methods())
+    methods.emplace_back(m->name);
+  for (const char* m : {"minres-qlp", "cg", "minres-qlp-jacobi", "cg-jacobi", "kfac",
+                        "gauss-jordan", "cholesky", "cholmod", "woodbury"})
+    EXPECT_NE(std::find(methods.begin(), methods.end(), m), methods.end()) << m;
   ASSERT_GE(eig.rows.size(), 5u);
   ASSERT_EQ(pu.rows.size(), methods.size() * eig.rows.size());
   for (std::size_t u = 0; u < eig.rows.size(); ++u) {
@@ -165,7 +172,9 @@ TEST_F(BenchInversion, KrylovStepsPointAlmostAlongTheExactStep) {
   const Csv pu = read_csv(live() / "per_update.csv");
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string method = pu.rows[i][pu.column("method")];
-    if (method != "cg" && method != "minres-qlp") continue;
+    if (method != "cg" && method != "minres-qlp" && method != "cg-jacobi" &&
+        method != "minres-qlp-jacobi")
+      continue;
     EXPECT_LT(pu.number(i, "angle_to_exact"), 0.1) << method << " row " << i;
     EXPECT_GT(pu.number(i, "iterations"), 0);
     EXPECT_LE(pu.number(i, "iterations"), 50);

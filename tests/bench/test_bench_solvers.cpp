@@ -1,6 +1,7 @@
 // bench_solvers on operators logged from training (`--fisher-log`): every solver reported on each
 // chosen snapshot with the counters the study reads, the library versions in the JSON context, JSON
 // that Google Benchmark's compare.py reads, and bad options refused with a message.
+#include <fisherkit/bench/method.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
 
 #include <gtest/gtest.h>
@@ -24,8 +25,12 @@ using fisherkit::test_support::ToolRun;
 // Debian's libbenchmark-tools.
 const std::string kComparePy = "/usr/share/benchmark/compare.py";
 
-const std::vector<std::string> kMethods = {"minres-qlp", "cg",      "gauss-jordan",
-                                           "cholesky",   "cholmod", "woodbury"};
+// The study's methods: every registered method but the reference, as bench_solvers registers them.
+const std::vector<std::string> kMethods = [] {
+  std::vector<std::string> names;
+  for (fisherkit::bench::Method m : fisherkit::bench::study_methods()) names.emplace_back(m->name);
+  return names;
+}();
 
 class BenchSolvers : public ::testing::Test {
  protected:

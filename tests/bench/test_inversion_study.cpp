@@ -59,7 +59,13 @@ TEST_P(InversionStudyAtDamping, ExactMethodsMatchTheReferenceAndKrylovMethodsMee
     EXPECT_TRUE(solvers::found_solution(m.status)) << solvers::to_string(m.status);
     EXPECT_GT(m.seconds, 0);
     EXPECT_GT(m.step_norm, 0);
-    if (!m.method->exact) {
+    if (m.method->approximate) {
+      // K-FAC solves its model of F, not F: a step within 90° of the exact one, nothing iterated.
+      EXPECT_EQ(m.status, solvers::Status::approximate);
+      EXPECT_EQ(m.iterations, 0);
+      EXPECT_GT(m.relative_residual, 1e-6);
+      EXPECT_LT(m.angle_to_exact, 1.5);
+    } else if (m.method->iterative()) {
       EXPECT_GT(m.iterations, 0);
       EXPECT_GE(m.operator_applications, m.iterations);
       EXPECT_LE(m.iterations, study.options().krylov.maxit);

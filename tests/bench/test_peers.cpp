@@ -33,9 +33,11 @@ TEST(BenchSolversSystem, RunsEveryMethodThatTakesTheMatrixWithItsCounters) {
   std::map<std::string, nlohmann::json> by_name;
   const nlohmann::json report = nlohmann::json::parse(run.out);
   for (const auto& b : report["benchmarks"]) by_name[b["name"].get<std::string>()] = b;
+  // What a Matrix Market A gives (products, A, its diagonal), as bench_solvers --system reads it.
+  const Eigen::MatrixXd any = Eigen::MatrixXd::Identity(2, 2);
+  fisherkit::solvers::MatrixSystem system(any);
   for (const auto* m : fisherkit::solvers::methods()) {
-    const bool applies = (m->accepts(fisherkit::solvers::Input::matrix) || m->matrix_free()) &&
-                         !m->needs_positive_damping;
+    const bool applies = m->runs_on(system) && !m->needs_positive_damping;
     const std::string name = "system/c02_fisher_damped/" + std::string(m->name);
     ASSERT_EQ(by_name.count(name), applies ? 1u : 0u) << name;
     if (!applies) continue;
@@ -47,7 +49,7 @@ TEST(BenchSolversSystem, RunsEveryMethodThatTakesTheMatrixWithItsCounters) {
     // ‖r‖ / ‖b‖: the exact methods to rounding on this κ ≈ 1.3e5 system, where ‖A‖ ‖x‖ ≈ 1.2e5 ‖b‖
     // (an explicit inverse's residual is ~1e-9 of ‖b‖); the Krylov methods to their own tests.
     EXPECT_LT(residual, m->exact ? 1e-8 : 1.0) << name;
-    if (!m->exact) {
+    if (m->iterative()) {
       EXPECT_GT(b["operator_applications"].get<double>(), 0) << name;
     }
   }

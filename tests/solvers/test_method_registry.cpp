@@ -33,14 +33,21 @@ TEST(MethodRegistry, ListsEveryMethodOnceWithWhatItNeeds) {
   // The names bench_inversion, per_update.csv and config.json have always used.
   for (const char* n : {"minres-qlp", "cg", "gauss-jordan", "cholesky", "cholmod", "woodbury"})
     EXPECT_TRUE(names.count(n)) << n;
+  for (const char* n : {"minres-qlp-jacobi", "cg-jacobi", "kfac"}) EXPECT_TRUE(names.count(n)) << n;
   EXPECT_EQ(method_names().size(), methods().size());
 }
 
-TEST(MethodRegistry, OnlyTheKrylovMethodsAreIterativeAndMatrixFree) {
+TEST(MethodRegistry, OnlyTheKrylovMethodsAreIterativeAndOnlyKfacIsApproximate) {
   for (const MethodInfo* m : methods()) {
-    const bool krylov = m->name == "minres-qlp" || m->name == "cg";
-    EXPECT_EQ(!m->exact, krylov) << m->name;
-    EXPECT_EQ(m->matrix_free(), krylov) << m->name;
+    const bool plain = m->name == "minres-qlp" || m->name == "cg";
+    const bool jacobi = m->name == "minres-qlp-jacobi" || m->name == "cg-jacobi";
+    const bool kfac = m->name == "kfac";
+    EXPECT_EQ(m->iterative(), plain || jacobi) << m->name;
+    EXPECT_EQ(m->approximate, kfac) << m->name;
+    EXPECT_EQ(!m->exact, plain || jacobi || kfac) << m->name;
+    // The preconditioned methods need A's diagonal besides the products.
+    EXPECT_EQ(m->matrix_free(), plain) << m->name;
+    EXPECT_EQ(m->accepts(Input::diagonal), jacobi) << m->name;
   }
 }
 
@@ -91,12 +98,8 @@ TEST_P(EveryMethod, SolvesTheDampedSystemFromEachSourceItAccepts) {
   FactorSystem factor(j);
   MatrixSystem matrix(a);
   SystemSource& source = c.from_factor ? static_cast<SystemSource&>(factor) : matrix;
-  const bool accepted = [&] {
-    for (Input i : c.method->inputs)
-      if (source.provides(i)) return true;
-    return false;
-  }();
-  if (!accepted) GTEST_SKIP() << "this source gives none of the method's inputs";
+  // K-FAC's Kronecker factors come only from a network (tests/fisher/test_kfac_fisher.cpp).
+  if (!c.method->runs_on(source)) GTEST_SKIP() << "this source gives none of the method's inputs";
 
   MethodSettings settings;
   settings.rtol = 1e-12;

@@ -30,8 +30,9 @@ class NaturalGradientSolver {
   NaturalGradientSolver& operator=(NaturalGradientSolver&&) noexcept;
 
   /// Solves (F + d I) x = g into result (its storage reused). Iterative methods start at x = 0
-  /// every time (ngdqn.md §3: no warm start); exact methods form what they need from F: the
-  /// explicit matrix (cholesky, gauss-jordan), J (cholmod) or the layer-wise Gram (woodbury).
+  /// every time (ngdqn.md §3: no warm start); the others form what they need from F: the
+  /// explicit matrix (cholesky, gauss-jordan), J (cholmod), the layer-wise Gram (woodbury) or the
+  /// K-FAC layer factors (kfac); the -jacobi methods also take F's diagonal.
   void solve(const fisher::FisherOperator& fisher, const Eigen::VectorXd& g, double damping,
              solvers::SolveResult& result);
 
