@@ -38,17 +38,17 @@ void kfac_factors(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, double
     const Matrix& seed = ws.output_seed(l);
     const Eigen::Index in = net.fan_in(l);
     const Eigen::Index out = net.fan_out(l);
+    // Both factors by GEMM, then mirrored so they are symmetric to the bit: Eigen's rank update
+    // (SYRK) does half the arithmetic but ran 2.5 times slower at 256 × 512.
     // A = (1/n) [H 1]ᵀ [H 1]: the input second moments, the column means beside them, 1 last.
-    blk.a.setZero(in + 1, in + 1);
-    blk.a.topLeftCorner(in, in).selfadjointView<Eigen::Lower>().rankUpdate(h.transpose(), inv_n);
-    blk.a.topLeftCorner(in, in).triangularView<Eigen::StrictlyUpper>() =
-        blk.a.topLeftCorner(in, in).transpose();
+    blk.a.resize(in + 1, in + 1);
+    blk.a.topLeftCorner(in, in).noalias() = inv_n * h.transpose() * h;
     blk.a.block(in, 0, 1, in) = h.colwise().mean();
-    blk.a.block(0, in, in, 1) = blk.a.block(in, 0, 1, in).transpose();
     blk.a(in, in) = 1.0;
+    blk.a.triangularView<Eigen::StrictlyUpper>() = blk.a.transpose();
     // G = (β²/n) Σ_{i,a} δ_{ia} δ_{ia}ᵀ over all k·n seed rows.
-    blk.g.setZero(out, out);
-    blk.g.selfadjointView<Eigen::Lower>().rankUpdate(seed.transpose(), beta * beta * inv_n);
+    blk.g.resize(out, out);
+    blk.g.noalias() = (beta * beta * inv_n) * seed.transpose() * seed;
     blk.g.triangularView<Eigen::StrictlyUpper>() = blk.g.transpose();
     // [W b](o, m) in column-major order: W is row-major in θ, the bias column apart.
     blk.index.resize(static_cast<std::size_t>(out * (in + 1)));
