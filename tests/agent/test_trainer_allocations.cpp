@@ -3,60 +3,15 @@
 // allocations and the C library's — around 1,000 environment steps with their updates, for NGDQN
 // with the MINRES-QLP and CG steppers and for DQN with a target network. Episode boundaries
 // (the environment's reset, the episode record) are outside the counted steps.
-#include <atomic>
-#include <cstddef>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_news{0};
-std::atomic<long> g_mallocs{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_news;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-
-// glibc lets a program replace malloc and its siblings (and keeps its own under __libc_*); under
-// AddressSanitizer the sanitizer owns them, so only operator new is counted there.
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define FISHERKIT_COUNT_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t size) {
-  ++g_mallocs;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  ++g_mallocs;
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  ++g_mallocs;
-  return __libc_realloc(p, size);
-}
-void free(void* p) {
-  __libc_free(p);
-}
-}
-#endif
+#include "fisherkit/test_support/allocation_counter.hpp"
 
 #include "fisherkit/agent/trainer.hpp"
 
 #include <gtest/gtest.h>
 
 using namespace fisherkit::agent;
+using fisherkit::test_support::AllocationWatch;
+using fisherkit::test_support::kCountsMalloc;
 
 namespace {
 
@@ -75,10 +30,10 @@ Counts count_allocations(Trainer& t, int warmup, int steps) {
     bool ended = false;
     while (!ended && c.steps < steps) {
       const std::int64_t u0 = t.updates();
-      const long n0 = g_news.load(), m0 = g_mallocs.load();
+      const AllocationWatch watch;
       ended = t.step();
-      c.news += g_news.load() - n0;
-      c.mallocs += g_mallocs.load() - m0;
+      c.news += watch.news();
+      c.mallocs += watch.mallocs();
       ++c.steps;
       c.updates += t.updates() - u0;
     }
@@ -106,16 +61,16 @@ void expect_no_allocations(const char* preset) {
   EXPECT_EQ(c.steps, 1000);
   EXPECT_EQ(c.updates, 1000) << "every counted step should have made an update";
   EXPECT_EQ(c.news, 0) << preset << ": operator new calls in 1,000 steps";
-#ifdef FISHERKIT_COUNT_MALLOC
-  EXPECT_EQ(c.mallocs, 0) << preset << ": malloc/calloc/realloc calls in 1,000 steps";
-#endif
+  if (kCountsMalloc) {
+    EXPECT_EQ(c.mallocs, 0) << preset << ": malloc/calloc/realloc calls in 1,000 steps";
+  }
 }
 
 }  // namespace
 
 // The counters see what they should: a vector and an Eigen vector allocate.
 TEST(TrainerAllocations, TheCountersSeeAllocations) {
-  const long n0 = g_news.load(), m0 = g_mallocs.load();
+  const AllocationWatch watch;
   {
     std::vector<int> v(100);
     Eigen::VectorXd e(100);
@@ -123,12 +78,11 @@ TEST(TrainerAllocations, TheCountersSeeAllocations) {
     e[0] = 1;
     EXPECT_EQ(v[0] + e[0], 2);
   }
-  EXPECT_GT(g_news.load() - n0, 0);
-#ifdef FISHERKIT_COUNT_MALLOC
-  EXPECT_GE(g_mallocs.load() - m0, 2);
-#else
-  (void)m0;
-#endif
+  EXPECT_GT(watch.news(), 0);
+  EXPECT_GE(watch.largest_new(), 100 * sizeof(int));
+  if (kCountsMalloc) {
+    EXPECT_GE(watch.mallocs(), 2);
+  }
 }
 
 TEST(TrainerAllocations, NgdqnMinresQlpStepsAllocateNothing) {

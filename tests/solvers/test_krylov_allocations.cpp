@@ -1,10 +1,11 @@
 // Repeated Krylov solves with a reused workspace and result allocate nothing: global operator new
 // is replaced in this executable and counted around the second and later solves, and Eigen's own
 // heap allocations (malloc, not new) are caught with EIGEN_RUNTIME_NO_MALLOC.
+#include "fisherkit/test_support/allocation_counter.hpp"
+
 #include <atomic>
 
 namespace {
-std::atomic<long> g_allocations{0};
 std::atomic<long> g_eigen_assert_failures{0};
 }  // namespace
 
@@ -22,21 +23,7 @@ std::atomic<long> g_eigen_assert_failures{0};
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <new>
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-
+using fisherkit::test_support::AllocationWatch;
 using namespace fisherkit::solvers;
 using namespace fisherkit::solvers::testing;
 
@@ -58,12 +45,12 @@ TEST(KrylovAllocations, MinresQlpReusingWorkspaceAndResultAllocatesNothing) {
   MinresQlpWorkspace ws;
   SolveResult result;
   minres_qlp(op, f.b, opt, ws, result);  // warm-up: sizes the workspace and the result
-  const long before = g_allocations.load();
+  const AllocationWatch watch;
   const long eigen_before = g_eigen_assert_failures.load();
   Eigen::internal::set_is_malloc_allowed(false);
   for (int i = 0; i < 3; ++i) minres_qlp(op, f.b, opt, ws, result);
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(watch.news(), 0);
   EXPECT_EQ(g_eigen_assert_failures.load() - eigen_before, 0);
   EXPECT_TRUE(result.ok());
 }
@@ -77,12 +64,12 @@ TEST(KrylovAllocations, CgReusingWorkspaceAndResultAllocatesNothing) {
   CgWorkspace ws;
   SolveResult result;
   cg(op, f.b, opt, ws, result);
-  const long before = g_allocations.load();
+  const AllocationWatch watch;
   const long eigen_before = g_eigen_assert_failures.load();
   Eigen::internal::set_is_malloc_allowed(false);
   for (int i = 0; i < 3; ++i) cg(op, f.b, opt, ws, result);
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(watch.news(), 0);
   EXPECT_EQ(g_eigen_assert_failures.load() - eigen_before, 0);
   EXPECT_EQ(result.status, Status::solved_rtol);
 }
@@ -92,11 +79,11 @@ TEST(KrylovAllocations, CgReusingWorkspaceAndResultAllocatesNothing) {
 // The counters themselves work: a fresh solve (new workspace, new result) does allocate.
 TEST(KrylovAllocations, TheCountersSeeAFreshSolveAllocate) {
   const Fixture f;
-  const long before = g_allocations.load();
+  const AllocationWatch watch;
   const long eigen_before = g_eigen_assert_failures.load();
   Eigen::internal::set_is_malloc_allowed(false);
   const SolveResult r = minres_qlp(make_operator(f.a), f.b);
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_GT(g_allocations.load() - before + g_eigen_assert_failures.load() - eigen_before, 0);
+  EXPECT_GT(watch.news() + g_eigen_assert_failures.load() - eigen_before, 0);
   EXPECT_TRUE(r.ok());
 }
