@@ -51,6 +51,70 @@ EpisodeRecord read_record(std::istream& in) {
   return r;
 }
 
+// The configuration the checkpoint embeds. Text that is not JSON, or not a valid configuration,
+// is a corrupt checkpoint like any other (the reader's errors are std::runtime_error).
+Config read_config(std::istream& in) {
+  const std::string text = binary::read_string(in, "config");
+  try {
+    return config_from_json(nlohmann::json::parse(text));
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("checkpoint corrupt at config: not JSON (") + e.what() +
+                             ")");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("checkpoint corrupt at config: ") + e.what());
+  }
+}
+
+void read_state(std::istream& in, const Config& config, TrainingState& state) {
+  char magic[8];
+  if (!in.read(magic, sizeof magic) || std::string(magic, 8) != std::string(kMagic, 8))
+    throw std::runtime_error("not a fisherkit agent checkpoint");
+  const auto version = binary::read<std::uint32_t>(in, "version");
+  if (version != kCheckpointVersion)
+    throw std::runtime_error("checkpoint version " + std::to_string(version) +
+                             ", this build reads version " + std::to_string(kCheckpointVersion));
+  if (identity(read_config(in)) != identity(config))
+    throw std::runtime_error("written by a run with a different configuration");
+
+  // Read into a copy (the shapes to check against), committed only when everything was read.
+  TrainingState s = state;
+  s.episodes = binary::read<std::int64_t>(in, "episode count");
+  s.steps = binary::read<std::int64_t>(in, "step count");
+  s.updates = binary::read<std::int64_t>(in, "update count");
+  s.learning_rate = binary::read<double>(in, "learning rate");
+  s.damping = binary::read<double>(in, "damping");
+  const auto wall = binary::read<double>(in, "wall time");
+  s.sums.update_seconds = binary::read<double>(in, "update time");
+  s.sums.solve_seconds = binary::read<double>(in, "solve time");
+  s.sums.iterations = binary::read<double>(in, "iterations");
+  auto theta = binary::read_eigen(in, "parameters");
+  auto target = binary::read_eigen(in, "target parameters");
+  if (theta.size() != state.theta.size() || target.size() != state.theta.size())
+    throw std::runtime_error("parameter vector of the wrong size");
+  s.theta = theta;
+  s.theta_target = target;
+  const auto has_adam = binary::read<std::uint8_t>(in, "optimiser flag");
+  if ((has_adam != 0) != s.adam.has_value())
+    throw std::runtime_error("optimiser state does not match the algorithm");
+  if (s.adam) s.adam->load(in);
+  s.epsilon.load(in);
+  s.memory.load(in);
+  engine_from(s.explore_rng, binary::read_string(in, "exploration engine"), "exploration");
+  engine_from(s.replay_rng, binary::read_string(in, "replay engine"), "replay");
+  const auto n_records = binary::read<std::uint64_t>(in, "episode records");
+  if (n_records != static_cast<std::uint64_t>(s.episodes))
+    throw std::runtime_error("episode records do not match the episode count");
+  s.history.clear();
+  s.history.reserve(n_records);
+  for (std::uint64_t i = 0; i < n_records; ++i) s.history.push_back(read_record(in));
+  if (binary::read<std::uint64_t>(in, "end marker") != kEndMarker)
+    throw std::runtime_error("checkpoint is corrupt (bad end marker)");
+
+  // Everything read: commit.
+  s.wall.restart(wall);
+  state = std::move(s);
+}
+
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Config& config, const TrainingState& s) {
@@ -96,54 +160,13 @@ void write_checkpoint(const std::string& path, const Config& config, const Train
 void read_checkpoint(const std::string& path, const Config& config, TrainingState& state) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open checkpoint " + path);
-  char magic[8];
-  if (!in.read(magic, sizeof magic) || std::string(magic, 8) != std::string(kMagic, 8))
-    throw std::runtime_error(path + " is not a fisherkit agent checkpoint");
-  const auto version = binary::read<std::uint32_t>(in, "version");
-  if (version != kCheckpointVersion)
-    throw std::runtime_error(path + ": checkpoint version " + std::to_string(version) +
-                             ", this build reads version " + std::to_string(kCheckpointVersion));
-  const Config saved = config_from_json(nlohmann::json::parse(binary::read_string(in, "config")));
-  if (identity(saved) != identity(config))
-    throw std::runtime_error(path + " was written by a run with a different configuration");
-
-  // Read into a copy (the shapes to check against), committed only when everything was read.
-  TrainingState s = state;
-  s.episodes = binary::read<std::int64_t>(in, "episode count");
-  s.steps = binary::read<std::int64_t>(in, "step count");
-  s.updates = binary::read<std::int64_t>(in, "update count");
-  s.learning_rate = binary::read<double>(in, "learning rate");
-  s.damping = binary::read<double>(in, "damping");
-  const auto wall = binary::read<double>(in, "wall time");
-  s.sums.update_seconds = binary::read<double>(in, "update time");
-  s.sums.solve_seconds = binary::read<double>(in, "solve time");
-  s.sums.iterations = binary::read<double>(in, "iterations");
-  auto theta = binary::read_eigen(in, "parameters");
-  auto target = binary::read_eigen(in, "target parameters");
-  if (theta.size() != state.theta.size() || target.size() != state.theta.size())
-    throw std::runtime_error(path + ": parameter vector of the wrong size");
-  s.theta = theta;
-  s.theta_target = target;
-  const auto has_adam = binary::read<std::uint8_t>(in, "optimiser flag");
-  if ((has_adam != 0) != s.adam.has_value())
-    throw std::runtime_error(path + ": optimiser state does not match the algorithm");
-  if (s.adam) s.adam->load(in);
-  s.epsilon.load(in);
-  s.memory.load(in);
-  engine_from(s.explore_rng, binary::read_string(in, "exploration engine"), "exploration");
-  engine_from(s.replay_rng, binary::read_string(in, "replay engine"), "replay");
-  const auto n_records = binary::read<std::uint64_t>(in, "episode records");
-  if (n_records != static_cast<std::uint64_t>(s.episodes))
-    throw std::runtime_error(path + ": episode records do not match the episode count");
-  s.history.clear();
-  s.history.reserve(n_records);
-  for (std::uint64_t i = 0; i < n_records; ++i) s.history.push_back(read_record(in));
-  if (binary::read<std::uint64_t>(in, "end marker") != kEndMarker)
-    throw std::runtime_error(path + ": checkpoint is corrupt (bad end marker)");
-
-  // Everything read: commit.
-  s.wall.restart(wall);
-  state = std::move(s);
+  // The pieces of the state read themselves and know only what they were reading: the file is
+  // named here, for every refusal.
+  try {
+    read_state(in, config, state);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
 }
 
 }  // namespace fisherkit::agent

@@ -20,8 +20,9 @@ void write_checkpoint(const std::string& path, const Config& config, const Train
 
 /// Reads a checkpoint written with the same configuration (episodes aside) into `state`, which
 /// keeps its shapes (network, memory, schedule kind) and is changed only once everything has been
-/// read. std::runtime_error naming the problem: missing, not a checkpoint, other version, other
-/// configuration, wrong shapes, truncated or corrupt. The wall clock restarts from the saved time.
+/// read. std::runtime_error naming the file and the problem: missing, not a checkpoint, other
+/// version, other configuration, wrong shapes, truncated or corrupt (a configuration that does
+/// not parse or validate). The wall clock restarts from the saved time.
 void read_checkpoint(const std::string& path, const Config& config, TrainingState& state);
 
 }  // namespace fisherkit::agent

@@ -116,8 +116,8 @@ int train_folder(const fs::path& dir, const Config& config, const RunOptions& ru
   if (resume && fs::exists(checkpoint)) {
     try {
       trainer.load_checkpoint(checkpoint.string());
-    } catch (const std::exception& e) {
-      throw BadInput(checkpoint.string() + ": " + e.what());
+    } catch (const std::runtime_error& e) {
+      throw BadInput(e.what());  // names the checkpoint
     }
   }
   if (resume && !run.log_fisher.empty() && fs::exists(run.log_fisher)) {

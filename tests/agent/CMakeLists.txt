@@ -8,5 +8,8 @@ fisherkit_add_test(NAME agent_trainer SOURCES test_trainer.cpp LIBS fisherkit::a
 # Replaces global operator new and malloc: an executable of its own.
 fisherkit_add_test(NAME agent_allocations SOURCES test_trainer_allocations.cpp
   LIBS fisherkit::agent)
+# Corrupt checkpoints, each a real one with one field overwritten.
+fisherkit_add_test(NAME agent_checkpoints SOURCES test_checkpoint_corruption.cpp
+  LIBS fisherkit::agent)
 fisherkit_add_test(NAME agent_cli SOURCES test_ngdqn_cli.cpp LIBS fisherkit::agent)
 add_dependencies(agent_cli ngdqn)

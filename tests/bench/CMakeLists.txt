@@ -19,3 +19,5 @@ if(TARGET bench_solvers)
   add_dependencies(bench_benchmark_suites bench_solvers bench_fisher bench_envs)
 endif()
 add_dependencies(bench_refused_inputs_keep_outputs bench_inversion ngdqn analyze)
+# Corrupts checkpoints field by field (test_support/checkpoint_layout.hpp reads them).
+target_link_libraries(bench_refused_inputs_keep_outputs PRIVATE fisherkit::agent)

@@ -3,6 +3,7 @@
 // its Fisher log), analyze inversion and analyze runs. Each test fills the outputs with known
 // bytes, runs the tool on bad input, expects exit 2 with a message naming the bad file, and
 // compares every output byte for byte. (fisher_solve: tests/solvers/test_fisher_solve_inputs.cpp.)
+#include <fisherkit/test_support/checkpoint_layout.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
 
 #include <gmock/gmock.h>
@@ -187,6 +188,7 @@ TEST(RefusedInputsKeepOutputs, NgdqnResumeOfACorruptRunFolder) {
   const std::string config_json = read_file(run_dir / "config.json");
   const std::string fisher_log = read_file(log);
   ASSERT_GT(checkpoint.size(), 100u);
+  namespace ts = fisherkit::test_support;
   struct Case {
     std::string name;
     fs::path file;
@@ -197,6 +199,9 @@ TEST(RefusedInputsKeepOutputs, NgdqnResumeOfACorruptRunFolder) {
        checkpoint.substr(0, checkpoint.size() / 2), "checkpoint.bin"},
       {"checkpoint of garbage", run_dir / "checkpoint.bin", "FKCKPT01 but nothing after",
        "checkpoint.bin"},
+      {"checkpoint whose configuration is not JSON", run_dir / "checkpoint.bin",
+       ts::with_config(checkpoint, R"({"preset": )"),
+       "checkpoint.bin: checkpoint corrupt at config: not JSON"},
       {"run.json with log_every 0", run_dir / "run.json",
        R"({"log_fisher": ")" + log.string() +
            R"(", "log_every": 0, "log_episodes": -1, "checkpoint_every": 1})",

@@ -130,8 +130,10 @@ class Trainer {
   /// counters, the episodes so far) to `path` atomically (a temporary file renamed over it).
   /// std::logic_error inside an episode (see begin_episode()).
   void save_checkpoint(const std::string& path) const;
-  /// Restores a state saved by a Trainer of the same configuration (std::runtime_error naming
-  /// the problem otherwise: missing, truncated, other version or other configuration).
+  /// Restores a state saved by a Trainer of the same configuration. Otherwise std::runtime_error
+  /// naming the file and the problem: missing, truncated, other version, other configuration, or
+  /// corrupt (an embedded configuration that does not parse or validate), and the Trainer is
+  /// unchanged.
   void load_checkpoint(const std::string& path);
 
  private:

@@ -1,0 +1,101 @@
+// A corrupt checkpoint is refused by Trainer::load_checkpoint with std::runtime_error naming the
+// file and what is wrong, and the Trainer keeps its state: here, an embedded configuration that is
+// not JSON or not valid. The corrupt checkpoints are real ones with one field overwritten.
+#include "fisherkit/agent/trainer.hpp"
+#include "fisherkit/test_support/checkpoint_layout.hpp"
+#include "fisherkit/test_support/scratch_folder.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+using namespace fisherkit::agent;
+using fisherkit::test_support::read_file;
+using fisherkit::test_support::ScratchFolder;
+using fisherkit::test_support::with_config;
+using fisherkit::test_support::write_file;
+using ::testing::HasSubstr;
+
+namespace {
+
+Config small(const char* preset) {
+  Config c = make_preset(preset, "CartPole-v0");
+  c.seed = 7;
+  c.episodes = 10;
+  c.batch_size = 8;
+  c.memory_size = 64;
+  c.hidden_layers = {4};
+  c.learning_starts = c.algorithm == Algorithm::dqn ? 16 : 0;
+  if (c.target_update_every > 1) c.target_update_every = 20;
+  return c;
+}
+
+// A checkpoint of `preset` after two episodes: enough for a full replay memory and updates.
+std::string saved_checkpoint(const ScratchFolder& dir, const char* preset) {
+  Trainer t(small(preset));
+  t.run(2);
+  const auto path = dir / "saved.bin";
+  t.save_checkpoint(path.string());
+  return read_file(path);
+}
+
+// Loads `bytes` from a file into a Trainer that has run one episode; expects a refusal whose
+// message names the file and holds every one of `what`, and the Trainer left as it was.
+void expect_refused(const ScratchFolder& dir, const char* preset, const std::string& bytes,
+                    const std::vector<std::string>& what) {
+  const auto path = (dir / "corrupt.bin").string();
+  write_file(path, bytes);
+  Trainer t(small(preset));
+  t.run(1);
+  const Eigen::VectorXd theta = t.parameters();
+  const std::int64_t steps = t.total_steps();
+  try {
+    t.load_checkpoint(path);
+    ADD_FAILURE() << "the corrupt checkpoint loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(path));
+    for (const auto& w : what) EXPECT_THAT(e.what(), HasSubstr(w));
+  }
+  EXPECT_EQ(t.episodes_done(), 1);
+  EXPECT_EQ(t.total_steps(), steps);
+  EXPECT_EQ(t.parameters(), theta);
+  EXPECT_EQ(t.run_episode().episode, 1) << "the Trainer cannot train on";
+}
+
+}  // namespace
+
+TEST(CheckpointCorruption, AnUntouchedCheckpointLoads) {
+  const ScratchFolder dir("agent");
+  for (const char* preset : {"ngdqn-cg", "dqn-target"}) {
+    const auto path = dir / "good.bin";
+    write_file(path, saved_checkpoint(dir, preset));
+    Trainer t(small(preset));
+    t.load_checkpoint(path.string());
+    EXPECT_EQ(t.episodes_done(), 2) << preset;
+  }
+}
+
+TEST(CheckpointCorruption, AnEmbeddedConfigurationThatIsNotJsonIsNamedAsTheConfig) {
+  const ScratchFolder dir("agent");
+  const std::string good = saved_checkpoint(dir, "ngdqn-cg");
+  expect_refused(dir, "ngdqn-cg", with_config(good, R"({"preset": )"),
+                 {"checkpoint corrupt at config: not JSON"});
+}
+
+TEST(CheckpointCorruption, AnEmbeddedConfigurationWithMissingFieldsOrBadValuesIsNamedAsTheConfig) {
+  const ScratchFolder dir("agent");
+  const std::string good = saved_checkpoint(dir, "ngdqn-cg");
+  expect_refused(dir, "ngdqn-cg", with_config(good, "{}"),
+                 {"checkpoint corrupt at config", "missing field"});
+  auto j = to_json(small("ngdqn-cg"));
+  j["gamma"] = 2.0;
+  expect_refused(dir, "ngdqn-cg", with_config(good, j.dump()),
+                 {"checkpoint corrupt at config", "gamma"});
+  j = to_json(small("ngdqn-cg"));
+  j["episodes"] = 1e99;  // a float in an integer field
+  expect_refused(dir, "ngdqn-cg", with_config(good, j.dump()),
+                 {"checkpoint corrupt at config", "episodes"});
+}
