@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -40,6 +41,14 @@ std::string identity(const Config& c) {
 
 void write_record(std::ostream& out, const EpisodeRecord& r) {
   for_each_episode_field([&](const auto& field) { binary::write(out, r.*field.member); });
+}
+
+// An episode record's bytes on disk: what a record count is checked against.
+constexpr std::uint64_t record_bytes() {
+  std::uint64_t n = 0;
+  for_each_episode_field(
+      [&](const auto& field) { n += sizeof(typename std::decay_t<decltype(field)>::type); });
+  return n;
 }
 
 EpisodeRecord read_record(std::istream& in) {
@@ -78,9 +87,9 @@ void read_state(std::istream& in, const Config& config, TrainingState& state) {
 
   // Read into a copy (the shapes to check against), committed only when everything was read.
   TrainingState s = state;
-  s.episodes = binary::read<std::int64_t>(in, "episode count");
-  s.steps = binary::read<std::int64_t>(in, "step count");
-  s.updates = binary::read<std::int64_t>(in, "update count");
+  s.episodes = binary::read_counter(in, "episode count");
+  s.steps = binary::read_counter(in, "step count");
+  s.updates = binary::read_counter(in, "update count");
   s.learning_rate = binary::read<double>(in, "learning rate");
   s.damping = binary::read<double>(in, "damping");
   const auto wall = binary::read<double>(in, "wall time");
@@ -101,7 +110,7 @@ void read_state(std::istream& in, const Config& config, TrainingState& state) {
   s.memory.load(in);
   engine_from(s.explore_rng, binary::read_string(in, "exploration engine"), "exploration");
   engine_from(s.replay_rng, binary::read_string(in, "replay engine"), "replay");
-  const auto n_records = binary::read<std::uint64_t>(in, "episode records");
+  const auto n_records = binary::read_length(in, "episode records", record_bytes());
   if (n_records != static_cast<std::uint64_t>(s.episodes))
     throw std::runtime_error("episode records do not match the episode count");
   s.history.clear();

@@ -22,7 +22,8 @@ void write_checkpoint(const std::string& path, const Config& config, const Train
 /// keeps its shapes (network, memory, schedule kind) and is changed only once everything has been
 /// read. std::runtime_error naming the file and the problem: missing, not a checkpoint, other
 /// version, other configuration, wrong shapes, truncated or corrupt (a configuration that does
-/// not parse or validate). The wall clock restarts from the saved time.
+/// not parse or validate, a length or count beyond the bytes left, a negative counter). Nothing is
+/// allocated on the word of a length prefix alone. The wall clock restarts from the saved time.
 void read_checkpoint(const std::string& path, const Config& config, TrainingState& state);
 
 }  // namespace fisherkit::agent

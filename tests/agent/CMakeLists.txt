@@ -8,7 +8,7 @@ fisherkit_add_test(NAME agent_trainer SOURCES test_trainer.cpp LIBS fisherkit::a
 # Replaces global operator new and malloc: an executable of its own.
 fisherkit_add_test(NAME agent_allocations SOURCES test_trainer_allocations.cpp
   LIBS fisherkit::agent)
-# Corrupt checkpoints, each a real one with one field overwritten.
+# Corrupt checkpoints; counts and limits operator new (allocation_counter.hpp): its own executable.
 fisherkit_add_test(NAME agent_checkpoints SOURCES test_checkpoint_corruption.cpp
   LIBS fisherkit::agent)
 fisherkit_add_test(NAME agent_cli SOURCES test_ngdqn_cli.cpp LIBS fisherkit::agent)

@@ -1,6 +1,10 @@
 // A corrupt checkpoint is refused by Trainer::load_checkpoint with std::runtime_error naming the
-// file and what is wrong, and the Trainer keeps its state: here, an embedded configuration that is
-// not JSON or not valid. The corrupt checkpoints are real ones with one field overwritten.
+// file and what is wrong, and the Trainer keeps its state: an embedded configuration that is not
+// JSON or not valid, a length or count beyond the file's end (refused before it sizes an
+// allocation: operator new is counted in this executable and refuses requests above 64 MiB), and
+// a negative counter. The corrupt checkpoints are real ones with one field overwritten.
+#include "fisherkit/test_support/allocation_counter.hpp"
+
 #include "fisherkit/agent/trainer.hpp"
 #include "fisherkit/test_support/checkpoint_layout.hpp"
 #include "fisherkit/test_support/scratch_folder.hpp"
@@ -9,10 +13,15 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 using namespace fisherkit::agent;
+using fisherkit::test_support::AllocationWatch;
+using fisherkit::test_support::checkpoint_layout;
+using fisherkit::test_support::NewLimit;
+using fisherkit::test_support::patched;
 using fisherkit::test_support::read_file;
 using fisherkit::test_support::ScratchFolder;
 using fisherkit::test_support::with_config;
@@ -98,4 +107,56 @@ TEST(CheckpointCorruption, AnEmbeddedConfigurationWithMissingFieldsOrBadValuesIs
   j["episodes"] = 1e99;  // a float in an integer field
   expect_refused(dir, "ngdqn-cg", with_config(good, j.dump()),
                  {"checkpoint corrupt at config", "episodes"});
+}
+
+// The fuzzers' 22-byte file: the magic, version 1, a 4 GiB length and "{}".
+TEST(CheckpointCorruption, A4GiBLengthPrefixInA22ByteFileIsRefusedWithoutALargeAllocation) {
+  const ScratchFolder dir("agent");
+  std::string bytes = std::string("FKAGENT1") + std::string("\x01\0\0\0", 4);
+  bytes += std::string("\xff\xff\xff\xff\0\0\0\0", 8) + "{}";
+  ASSERT_EQ(bytes.size(), 22u);
+  const NewLimit limit(std::size_t{64} << 20);
+  const AllocationWatch watch;
+  expect_refused(dir, "ngdqn-cg", bytes,
+                 {"checkpoint corrupt at config: 4294967295 bytes announced, 2 left"});
+  EXPECT_LT(watch.largest_new(), std::size_t{1} << 20);
+}
+
+TEST(CheckpointCorruption, ALengthPrefixBeyondTheFileLaterOnIsRefusedWithoutALargeAllocation) {
+  const ScratchFolder dir("agent");
+  const std::string good = saved_checkpoint(dir, "dqn-target");
+  const auto at = checkpoint_layout(good).replay_actions;
+  const std::size_t left = good.size() - at - 8;
+  const NewLimit limit(std::size_t{64} << 20);
+  const AllocationWatch watch;
+  expect_refused(dir, "dqn-target", patched<std::uint64_t>(good, at, std::uint64_t{1} << 32),
+                 {"checkpoint corrupt at replay actions: 17179869184 bytes announced, " +
+                  std::to_string(left) + " left"});
+  EXPECT_LT(watch.largest_new(), std::size_t{1} << 20);
+}
+
+// The fuzzers' E: episode count and record count both 2^40 (80 TB of records).
+TEST(CheckpointCorruption, AnEpisodeRecordCountBeyondTheFileIsRefused) {
+  const ScratchFolder dir("agent");
+  const std::string good = saved_checkpoint(dir, "ngdqn-cg");
+  const auto l = checkpoint_layout(good);
+  const std::int64_t n = std::int64_t{1} << 40;
+  const std::string bytes =
+      patched(patched(good, l.episodes, n), l.records, static_cast<std::uint64_t>(n));
+  const NewLimit limit(std::size_t{64} << 20);
+  expect_refused(dir, "ngdqn-cg", bytes, {"checkpoint corrupt at episode records", "announced"});
+}
+
+TEST(CheckpointCorruption, NegativeCountersAreRefused) {
+  const ScratchFolder dir("agent");
+  const std::string good = saved_checkpoint(dir, "ngdqn-cg");
+  const auto l = checkpoint_layout(good);
+  expect_refused(dir, "ngdqn-cg", patched<std::int64_t>(good, l.episodes, -1),
+                 {"checkpoint corrupt at episode count: -1 is not a count"});
+  expect_refused(dir, "ngdqn-cg", patched<std::int64_t>(good, l.episodes + 8, -5),
+                 {"checkpoint corrupt at step count: -5 is not a count"});
+  // One the run would overflow counting on.
+  expect_refused(dir, "ngdqn-cg",
+                 patched(good, l.episodes + 16, std::numeric_limits<std::int64_t>::max()),
+                 {"checkpoint corrupt at update count"});
 }

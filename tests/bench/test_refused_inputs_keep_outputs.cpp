@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -189,6 +190,9 @@ TEST(RefusedInputsKeepOutputs, NgdqnResumeOfACorruptRunFolder) {
   const std::string fisher_log = read_file(log);
   ASSERT_GT(checkpoint.size(), 100u);
   namespace ts = fisherkit::test_support;
+  // The fuzzers' 22-byte checkpoint: magic, version 1, a 4 GiB configuration length and "{}".
+  const std::string four_gib_length =
+      "FKAGENT1" + std::string("\x01\0\0\0", 4) + std::string("\xff\xff\xff\xff\0\0\0\0", 8) + "{}";
   struct Case {
     std::string name;
     fs::path file;
@@ -202,6 +206,8 @@ TEST(RefusedInputsKeepOutputs, NgdqnResumeOfACorruptRunFolder) {
       {"checkpoint whose configuration is not JSON", run_dir / "checkpoint.bin",
        ts::with_config(checkpoint, R"({"preset": )"),
        "checkpoint.bin: checkpoint corrupt at config: not JSON"},
+      {"checkpoint with a 4 GiB length in 22 bytes", run_dir / "checkpoint.bin", four_gib_length,
+       "checkpoint.bin: checkpoint corrupt at config: 4294967295 bytes announced, 2 left"},
       {"run.json with log_every 0", run_dir / "run.json",
        R"({"log_fisher": ")" + log.string() +
            R"(", "log_every": 0, "log_episodes": -1, "checkpoint_every": 1})",
