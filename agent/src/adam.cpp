@@ -34,11 +34,12 @@ void Adam::save(std::ostream& out) const {
 }
 
 void Adam::load(std::istream& in) {
-  t_ = binary::read<std::int64_t>(in, "Adam step count");
+  const auto t = binary::read_counter(in, "Adam step count");
   auto m = binary::read_eigen(in, "Adam first moment");
   auto v = binary::read_eigen(in, "Adam second moment");
   if (m.size() != m_.size() || v.size() != v_.size())
     throw std::runtime_error("checkpoint Adam state has the wrong size");
+  t_ = t;
   m_ = std::move(m);
   v_ = std::move(v);
 }

@@ -2,6 +2,7 @@
 
 #include "fisherkit/agent/binary_io.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -74,7 +75,18 @@ Config read_config(std::istream& in) {
   }
 }
 
-void read_state(std::istream& in, const Config& config, TrainingState& state) {
+// A step size or a damping the run could not have reached: the solvers refuse a negative d, and
+// NaN would only surface updates later.
+void check_step_state(const Config& config, double learning_rate, double damping) {
+  if (!(std::isfinite(learning_rate) && learning_rate >= 0))
+    throw std::runtime_error("checkpoint corrupt at learning rate: " +
+                             std::to_string(learning_rate));
+  // Levenberg-Marquardt keeps a positive d positive; only a run started at d = 0 may hold 0.
+  if (!(std::isfinite(damping) && (config.damping > 0 ? damping > 0 : damping >= 0)))
+    throw std::runtime_error("checkpoint corrupt at damping: " + std::to_string(damping));
+}
+
+void read_state(std::istream& in, const Config& config, int num_actions, TrainingState& state) {
   char magic[8];
   if (!in.read(magic, sizeof magic) || std::string(magic, 8) != std::string(kMagic, 8))
     throw std::runtime_error("not a fisherkit agent checkpoint");
@@ -92,6 +104,7 @@ void read_state(std::istream& in, const Config& config, TrainingState& state) {
   s.updates = binary::read_counter(in, "update count");
   s.learning_rate = binary::read<double>(in, "learning rate");
   s.damping = binary::read<double>(in, "damping");
+  check_step_state(config, s.learning_rate, s.damping);
   const auto wall = binary::read<double>(in, "wall time");
   s.sums.update_seconds = binary::read<double>(in, "update time");
   s.sums.solve_seconds = binary::read<double>(in, "solve time");
@@ -107,7 +120,7 @@ void read_state(std::istream& in, const Config& config, TrainingState& state) {
     throw std::runtime_error("optimiser state does not match the algorithm");
   if (s.adam) s.adam->load(in);
   s.epsilon.load(in);
-  s.memory.load(in);
+  s.memory.load(in, num_actions);
   engine_from(s.explore_rng, binary::read_string(in, "exploration engine"), "exploration");
   engine_from(s.replay_rng, binary::read_string(in, "replay engine"), "replay");
   const auto n_records = binary::read_length(in, "episode records", record_bytes());
@@ -166,13 +179,14 @@ void write_checkpoint(const std::string& path, const Config& config, const Train
   std::filesystem::rename(tmp, path);
 }
 
-void read_checkpoint(const std::string& path, const Config& config, TrainingState& state) {
+void read_checkpoint(const std::string& path, const Config& config, int num_actions,
+                     TrainingState& state) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open checkpoint " + path);
   // The pieces of the state read themselves and know only what they were reading: the file is
   // named here, for every refusal.
   try {
-    read_state(in, config, state);
+    read_state(in, config, num_actions, state);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path + ": " + e.what());
   }

@@ -22,8 +22,10 @@ void write_checkpoint(const std::string& path, const Config& config, const Train
 /// keeps its shapes (network, memory, schedule kind) and is changed only once everything has been
 /// read. std::runtime_error naming the file and the problem: missing, not a checkpoint, other
 /// version, other configuration, wrong shapes, truncated or corrupt (a configuration that does
-/// not parse or validate, a length or count beyond the bytes left, a negative counter). Nothing is
+/// not parse or validate, a length or count beyond the bytes left, a negative counter, a replay
+/// memory holding what a run with `num_actions` actions could not have stored). Nothing is
 /// allocated on the word of a length prefix alone. The wall clock restarts from the saved time.
-void read_checkpoint(const std::string& path, const Config& config, TrainingState& state);
+void read_checkpoint(const std::string& path, const Config& config, int num_actions,
+                     TrainingState& state);
 
 }  // namespace fisherkit::agent

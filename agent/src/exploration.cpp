@@ -65,12 +65,23 @@ void EpsilonSchedule::load(std::istream& in) {
   const auto kind = binary::read<std::int32_t>(in, "epsilon schedule kind");
   if (kind != static_cast<std::int32_t>(kind_))
     throw std::runtime_error("checkpoint epsilon schedule is of a different kind");
-  start_ = binary::read<double>(in, "epsilon start");
-  decay_ = binary::read<double>(in, "epsilon decay");
-  final_ = binary::read<double>(in, "epsilon final");
-  steps_ = binary::read<std::int64_t>(in, "epsilon steps");
-  t_ = binary::read<std::int64_t>(in, "epsilon step count");
-  value_ = binary::read<double>(in, "epsilon value");
+  const auto start = binary::read<double>(in, "epsilon start");
+  const auto decay = binary::read<double>(in, "epsilon decay");
+  const auto final_value = binary::read<double>(in, "epsilon final");
+  const auto steps = binary::read_counter(in, "epsilon steps");
+  const auto t = binary::read_counter(in, "epsilon step count");
+  const auto value = binary::read<double>(in, "epsilon value");
+  // The constructor's ranges: ε outside [0, 1] or a linear ramp of no steps is no schedule.
+  const auto probability = [](double p) { return p >= 0 && p <= 1; };
+  if (!probability(start) || !probability(final_value) || !probability(value) ||
+      !(decay > 0 && decay <= 1) || (kind_ == Kind::linear && steps < 1))
+    throw std::runtime_error("checkpoint epsilon schedule is corrupt (a value out of range)");
+  start_ = start;
+  decay_ = decay;
+  final_ = final_value;
+  steps_ = steps;
+  t_ = t;
+  value_ = value;
 }
 
 }  // namespace fisherkit::agent

@@ -3,6 +3,7 @@
 #include "fisherkit/agent/binary_io.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -97,7 +98,7 @@ void ReplayMemory::save(std::ostream& out) const {
   binary::write_array(out, terminal_.data(), size_);
 }
 
-void ReplayMemory::load(std::istream& in) {
+void ReplayMemory::load(std::istream& in, int num_actions) {
   const auto capacity = binary::read<std::int32_t>(in, "replay capacity");
   const auto obs = binary::read<std::int32_t>(in, "replay observation size");
   if (capacity != capacity_ || obs != obs_)
@@ -106,8 +107,12 @@ void ReplayMemory::load(std::istream& in) {
                              std::to_string(capacity_) + " and " + std::to_string(obs_));
   const auto size = binary::read<std::int32_t>(in, "replay size");
   const auto next = binary::read<std::int32_t>(in, "replay position");
-  if (size < 0 || size > capacity || next < 0 || next >= capacity)
-    throw std::runtime_error("checkpoint replay memory is corrupt (size or position)");
+  // Until the ring buffer is full, push() writes the slot after the last one filled.
+  if (size < 0 || size > capacity || next < 0 || next >= capacity ||
+      (size < capacity && next != size))
+    throw std::runtime_error("checkpoint replay memory is corrupt: fill level " +
+                             std::to_string(size) + " and write position " + std::to_string(next) +
+                             " with capacity " + std::to_string(capacity));
   const auto states = binary::read_vector<double>(in, "replay states");
   const auto next_states = binary::read_vector<double>(in, "replay next states");
   const auto actions = binary::read_vector<int>(in, "replay actions");
@@ -119,6 +124,24 @@ void ReplayMemory::load(std::istream& in) {
       rewards.size() != static_cast<std::size_t>(size) ||
       terminal.size() != static_cast<std::size_t>(size))
     throw std::runtime_error("checkpoint replay memory is corrupt (array lengths)");
+  // The update indexes Q by the stored action and the network refuses non-finite inputs: what a
+  // run could not have pushed must not reach them.
+  const auto bad = [](int i, const std::string& what) {
+    return std::runtime_error("checkpoint replay memory is corrupt: transition " +
+                              std::to_string(i) + " has " + what);
+  };
+  for (int i = 0; i < size; ++i) {
+    if (actions[i] < 0 || actions[i] >= num_actions)
+      throw bad(i, "action " + std::to_string(actions[i]) + ", outside [0, " +
+                       std::to_string(num_actions) + ")");
+    if (terminal[i] > 1) throw bad(i, "terminal flag " + std::to_string(terminal[i]));
+    if (!std::isfinite(rewards[i])) throw bad(i, "a non-finite reward");
+    for (int k = 0; k < obs; ++k) {
+      const auto c = static_cast<std::size_t>(i) * obs + k;
+      if (!std::isfinite(states[c]) || !std::isfinite(next_states[c]))
+        throw bad(i, "a non-finite state or next state");
+    }
+  }
   size_ = size;
   next_ = next;
   std::copy(states.begin(), states.end(), states_.data());

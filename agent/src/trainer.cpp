@@ -103,7 +103,7 @@ void Trainer::save_checkpoint(const std::string& path) const {
   write_checkpoint(path, impl_->loop.config(), impl_->loop.state());
 }
 void Trainer::load_checkpoint(const std::string& path) {
-  read_checkpoint(path, impl_->loop.config(), impl_->loop.state());
+  read_checkpoint(path, impl_->loop.config(), impl_->loop.network().outputs(), impl_->loop.state());
   impl_->loop.state_restored();
 }
 

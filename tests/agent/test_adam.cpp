@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <sstream>
+#include <string>
 
 using fisherkit::agent::Adam;
 
@@ -58,6 +62,26 @@ TEST(Adam, SaveLoadRoundTrips) {
   a.step(ta, g, 0.01);
   b.step(tb, g, 0.01);
   EXPECT_EQ(ta, tb);
+}
+
+// The step count is the exponent of the bias correction and is counted on: a negative one, or one
+// at the end of its range, is a corrupt checkpoint.
+TEST(Adam, LoadRefusesANegativeOrOverflowingStepCountAndKeepsItsState) {
+  for (const std::int64_t t : {std::int64_t{-1}, std::numeric_limits<std::int64_t>::max()}) {
+    Adam a(2);
+    std::stringstream ss;
+    a.save(ss);
+    std::string bytes = ss.str();
+    std::memcpy(bytes.data(), &t, sizeof t);
+    Adam b(2);
+    Eigen::VectorXd theta(2), g(2);
+    theta << 1, 2;
+    g << 0.3, -0.1;
+    b.step(theta, g, 0.01);
+    std::stringstream in(bytes);
+    EXPECT_THROW(b.load(in), std::runtime_error) << t;
+    EXPECT_EQ(b.steps(), 1) << t;
+  }
 }
 
 TEST(Adam, MisuseIsAnError) {

@@ -1,8 +1,9 @@
 // A corrupt checkpoint is refused by Trainer::load_checkpoint with std::runtime_error naming the
 // file and what is wrong, and the Trainer keeps its state: an embedded configuration that is not
 // JSON or not valid, a length or count beyond the file's end (refused before it sizes an
-// allocation: operator new is counted in this executable and refuses requests above 64 MiB), and
-// a negative counter. The corrupt checkpoints are real ones with one field overwritten.
+// allocation: operator new is counted in this executable and refuses requests above 64 MiB), a
+// negative counter, and a replay memory holding what the environment could not have produced.
+// The corrupt checkpoints are real ones with one field overwritten.
 #include "fisherkit/test_support/allocation_counter.hpp"
 
 #include "fisherkit/agent/trainer.hpp"
@@ -159,4 +160,37 @@ TEST(CheckpointCorruption, NegativeCountersAreRefused) {
   expect_refused(dir, "ngdqn-cg",
                  patched(good, l.episodes + 16, std::numeric_limits<std::int64_t>::max()),
                  {"checkpoint corrupt at update count"});
+}
+
+// The fuzzers' F: action 7 for CartPole's 2 actions. DQN's update would read Q past its end,
+// NGDQN's TD loss would throw only after a resumed run had rewritten its files: both are refused
+// at load.
+TEST(CheckpointCorruption, ReplayActionsOutsideTheEnvironmentsAreRefusedAtLoad) {
+  const ScratchFolder dir("agent");
+  for (const char* preset : {"ngdqn-cg", "dqn-target"}) {
+    SCOPED_TRACE(preset);
+    const std::string good = saved_checkpoint(dir, preset);
+    const auto first_action = checkpoint_layout(good).replay_actions + 8;
+    expect_refused(dir, preset, patched<std::int32_t>(good, first_action + 4 * 3, 7),
+                   {"replay memory is corrupt: transition 3 has action 7, outside [0, 2)"});
+    expect_refused(dir, preset, patched<std::int32_t>(good, first_action, -1),
+                   {"transition 0 has action -1"});
+  }
+}
+
+TEST(CheckpointCorruption, AReplayFillLevelNoRingBufferHasIsRefused) {
+  const ScratchFolder dir("agent");
+  const std::string good = saved_checkpoint(dir, "ngdqn-cg");
+  const auto at = checkpoint_layout(good).replay_size;
+  expect_refused(dir, "ngdqn-cg", patched<std::int32_t>(good, at, 65),
+                 {"replay memory is corrupt: fill level 65"});
+}
+
+// The solvers refuse a negative damping, and a run started at d > 0 never reaches 0.
+TEST(CheckpointCorruption, ADampingTheRunCouldNotHaveReachedIsRefused) {
+  const ScratchFolder dir("agent");
+  const std::string good = saved_checkpoint(dir, "ngdqn-cg");
+  const auto at = checkpoint_layout(good).damping;
+  for (const double d : {-1.0, 0.0, std::numeric_limits<double>::quiet_NaN()})
+    expect_refused(dir, "ngdqn-cg", patched(good, at, d), {"checkpoint corrupt at damping"});
 }

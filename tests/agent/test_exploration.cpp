@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <sstream>
+#include <string>
 
 using fisherkit::agent::EpsilonSchedule;
 
@@ -68,6 +72,48 @@ TEST(EpsilonSchedule, SaveLoadContinuesIdentically) {
   std::stringstream s2;
   a.save(s2);
   EXPECT_THROW(other.load(s2), std::runtime_error);
+}
+
+namespace {
+
+// A linear schedule of 50 steps saved after 20, with the bytes at `at` replaced by v. The layout:
+// i32 kind, then start (offset 4), decay (12), final (20), i64 steps (28), i64 t (36), value (44).
+template <class T>
+std::string saved_with(std::size_t at, T v) {
+  auto a = EpsilonSchedule::linear(1.0, 0.1, 50);
+  for (int i = 0; i < 20; ++i) a.on_step();
+  std::stringstream ss;
+  a.save(ss);
+  std::string bytes = ss.str();
+  std::memcpy(bytes.data() + at, &v, sizeof v);
+  return bytes;
+}
+
+void expect_load_refused(const std::string& bytes, const char* what) {
+  auto b = EpsilonSchedule::linear(1.0, 0.1, 50);
+  std::stringstream in(bytes);
+  EXPECT_THROW(b.load(in), std::runtime_error) << what;
+  EXPECT_DOUBLE_EQ(b.value(), 1.0) << what << ": the schedule changed";
+}
+
+}  // namespace
+
+// A restored schedule is one the constructor would have built, with counts that can go on.
+TEST(EpsilonSchedule, LoadRefusesWhatTheConstructorWouldAndNegativeCounts) {
+  expect_load_refused(saved_with<double>(4, 1.5), "start 1.5");
+  expect_load_refused(saved_with<double>(12, 0.0), "decay 0");
+  expect_load_refused(saved_with<double>(20, -0.1), "final -0.1");
+  expect_load_refused(saved_with<double>(44, std::numeric_limits<double>::quiet_NaN()),
+                      "value NaN");
+  expect_load_refused(saved_with<std::int64_t>(28, 0), "a linear ramp of 0 steps");
+  expect_load_refused(saved_with<std::int64_t>(36, -1), "step count -1");
+  expect_load_refused(saved_with<std::int64_t>(36, std::numeric_limits<std::int64_t>::max()),
+                      "a step count that overflows on the next step");
+  // The unpatched bytes load.
+  auto b = EpsilonSchedule::linear(1.0, 0.1, 50);
+  std::stringstream in(saved_with<double>(4, 1.0));
+  b.load(in);
+  EXPECT_NE(b.value(), 1.0);
 }
 
 TEST(EpsilonSchedule, RejectsOutOfRangeParameters) {

@@ -190,6 +190,7 @@ TEST(RefusedInputsKeepOutputs, NgdqnResumeOfACorruptRunFolder) {
   const std::string fisher_log = read_file(log);
   ASSERT_GT(checkpoint.size(), 100u);
   namespace ts = fisherkit::test_support;
+  const std::size_t first_action = ts::checkpoint_layout(checkpoint).replay_actions + 8;
   // The fuzzers' 22-byte checkpoint: magic, version 1, a 4 GiB configuration length and "{}".
   const std::string four_gib_length =
       "FKAGENT1" + std::string("\x01\0\0\0", 4) + std::string("\xff\xff\xff\xff\0\0\0\0", 8) + "{}";
@@ -208,6 +209,11 @@ TEST(RefusedInputsKeepOutputs, NgdqnResumeOfACorruptRunFolder) {
        "checkpoint.bin: checkpoint corrupt at config: not JSON"},
       {"checkpoint with a 4 GiB length in 22 bytes", run_dir / "checkpoint.bin", four_gib_length,
        "checkpoint.bin: checkpoint corrupt at config: 4294967295 bytes announced, 2 left"},
+      // NGDQN's TD loss refused it only at the first update, after episodes.csv was rewritten.
+      {"checkpoint with a replay action CartPole does not have", run_dir / "checkpoint.bin",
+       ts::patched<std::int32_t>(checkpoint, first_action, 7),
+       "checkpoint.bin: checkpoint replay memory is corrupt: transition 0 has action 7, outside "
+       "[0, 2)"},
       {"run.json with log_every 0", run_dir / "run.json",
        R"({"log_fisher": ")" + log.string() +
            R"(", "log_every": 0, "log_episodes": -1, "checkpoint_every": 1})",

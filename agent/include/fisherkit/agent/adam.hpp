@@ -29,6 +29,8 @@ class Adam {
   const Eigen::VectorXd& second_moment() const { return v_; }
 
   void save(std::ostream& out) const;
+  /// Restores what save() wrote; std::runtime_error for moments of another size, a negative step
+  /// count or a short stream (the optimiser is then unchanged).
   void load(std::istream& in);
 
  private:

@@ -23,6 +23,8 @@ class EpsilonSchedule {
   void on_episode_end();
 
   void save(std::ostream& out) const;
+  /// Restores what save() wrote; std::runtime_error for a schedule of another kind, values the
+  /// constructor would refuse, a negative step count or a short stream.
   void load(std::istream& in);
 
  private:

@@ -55,7 +55,13 @@ class ReplayMemory {
 
   /// Exact binary round trip of the whole memory (contents, fill level, write position).
   void save(std::ostream& out) const;
-  void load(std::istream& in);
+  /// Restores what save() wrote from a seekable stream. What push() could not have stored with an
+  /// environment of `num_actions` discrete actions is refused with std::runtime_error naming the
+  /// transition: an action outside [0, num_actions), a terminal flag other than 0 or 1, a
+  /// non-finite state, next state or reward; so are another capacity or observation size, a fill
+  /// level or write position a ring buffer cannot have, array lengths that do not match the fill
+  /// level, and a short stream. The memory is unchanged when load throws.
+  void load(std::istream& in, int num_actions);
 
  private:
   int capacity_;

@@ -133,8 +133,9 @@ class Trainer {
   /// Restores a state saved by a Trainer of the same configuration. Otherwise std::runtime_error
   /// naming the file and the problem: missing, truncated, other version, other configuration, or
   /// corrupt (an embedded configuration that does not parse or validate, a length or count beyond
-  /// the file's end, a negative counter), and the Trainer is unchanged. A corrupt length is
-  /// refused before it sizes any allocation.
+  /// the file's end, a negative counter, replay transitions this environment could not have
+  /// produced), and the Trainer is unchanged. A corrupt length is refused before it sizes any
+  /// allocation.
   void load_checkpoint(const std::string& path);
 
  private:
