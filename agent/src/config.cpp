@@ -1,8 +1,11 @@
 #include "fisherkit/agent/config.hpp"
 
+#include "fisherkit/envs/env.hpp"
 #include "fisherkit/solvers/field_table_json.hpp"
 #include "fisherkit/solvers/method_registry.hpp"
 
+#include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 namespace fisherkit::agent {
@@ -170,6 +173,51 @@ void dqn_base(Config& c) {
   c.learning_rate_decay = 0.0;
 }
 
+// What the run would keep, in values, of each store its configuration sizes, against
+// kMaxStoreValues; one message per store over it, naming the field that sizes it. Sizes are
+// doubles: every product below 2^53 is exact and rounding is monotonic, so the comparisons with
+// 2^31 are exact, and no product can overflow.
+void check_store_sizes(const Config& c, const envs::Env& env, const solvers::MethodInfo* method,
+                       std::vector<std::string>& errors) {
+  const double cap = static_cast<double>(kMaxStoreValues);
+  const auto over = [&](const std::string& field, double values, const std::string& what) {
+    if (values <= cap) return;
+    char n[32];
+    std::snprintf(n, sizeof n, "%.4g", values);
+    errors.push_back(field + ": " + what + " would hold " + n + " values, more than 2^31");
+  };
+  const double obs = env.observation_size(), actions = env.num_actions();
+  over("memory_size", c.memory_size * (2 * obs + 3),
+       "the replay memory (memory_size x (2 x " + std::to_string(env.observation_size()) +
+           " observations + 3))");
+  double params = 0, units = obs + actions, fan_in = obs;
+  for (const int width : c.hidden_layers) {
+    params += (fan_in + 1) * width;
+    units += width;
+    fan_in = width;
+  }
+  params += (fan_in + 1) * actions;
+  over("hidden_layers", 4 * params,
+       "the parameter vectors (theta, the target network's, Adam's two moments: 4 x " +
+           std::to_string(static_cast<long long>(params)) + " parameters)");
+  over("batch_size", c.batch_size * units,
+       "a minibatch's activations (batch_size x the " +
+           std::to_string(static_cast<long long>(units)) + " units of the layers)");
+  if (c.algorithm != Algorithm::ngdqn || method == nullptr) return;
+  // The Fisher operator gives every input, so the method works from the first it lists.
+  const double rows = c.batch_size * actions;  // J's rows: one per sample and action
+  const std::string by = "the " + c.solver + " solver's ";
+  switch (method->inputs.front()) {
+    case solvers::Input::products: break;
+    case solvers::Input::matrix:
+      over("solver", params * params + rows * params,
+           by + "explicit F and the J it is formed from (a matrix-free solver needs neither)");
+      break;
+    case solvers::Input::factor: over("solver", rows * params, by + "J"); break;
+    case solvers::Input::gram: over("solver", rows * rows, by + "Gram J J^T"); break;
+  }
+}
+
 void check_known(const std::vector<std::string>& known, std::string_view name, const char* what) {
   for (const auto& k : known)
     if (k == name) return;
@@ -291,6 +339,14 @@ void validate(const Config& c) {
   }
   check(c.algorithm == Algorithm::dqn || c.target_update_every == 1,
         "NGDQN runs without a target network: target_update_every must be 1");
+  // The stores' sizes follow from the environment's observations and actions; an unknown or
+  // continuous environment is the Trainer's to refuse.
+  std::unique_ptr<envs::Env> env;
+  try {
+    env = envs::make(c.env);
+  } catch (const std::invalid_argument&) {
+  }
+  if (env && env->num_actions() > 0) check_store_sizes(c, *env, method, errors);
   if (!errors.empty()) {
     std::string msg = "invalid configuration:";
     for (const auto& e : errors) msg += "\n  " + e;

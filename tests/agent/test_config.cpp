@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <string>
+
 using namespace fisherkit::agent;
 using ::testing::HasSubstr;
 
@@ -173,6 +175,86 @@ TEST(Validation, ListsEveryProblem) {
     EXPECT_THAT(e.what(), HasSubstr("batch_size"));
     EXPECT_THAT(e.what(), HasSubstr("learning_rate"));
     EXPECT_THAT(e.what(), HasSubstr("activation"));
+  }
+}
+
+namespace {
+
+// The message of validate(c), or "" when it accepts c.
+std::string refusal(const Config& c) {
+  try {
+    validate(c);
+    return "";
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
+
+}  // namespace
+
+// Every store a run sizes from its configuration holds at most kMaxStoreValues (2^31) values; the
+// refusal names the field that sizes it. CartPole: 4 observations, 2 actions.
+TEST(Validation, TheReplayMemoryIsBoundedAt2To31Values) {
+  Config c = make_preset("ngdqn-cg", "CartPole-v0");
+  c.memory_size = 2147483648 / 11;  // 11 values a transition: 2 × 4 observations + 3
+  EXPECT_EQ(refusal(c), "");
+  c.memory_size += 1;
+  EXPECT_THAT(refusal(c), HasSubstr("memory_size: the replay memory"));
+  EXPECT_THAT(refusal(c), HasSubstr("more than 2^31"));
+  c.memory_size = 2000000000;  // the fuzzers' G: 64 GB
+  EXPECT_THAT(refusal(c), HasSubstr("memory_size"));
+}
+
+TEST(Validation, TheParameterVectorsAreBoundedAt2To31Values) {
+  Config c = make_preset("dqn-target", "CartPole-v0");
+  c.hidden_layers = {2000000000};  // the fuzzers' G: 112 GB
+  EXPECT_THAT(refusal(c), HasSubstr("hidden_layers: the parameter vectors"));
+  // θ, the target's θ and Adam's moments: 4 vectors of P = 5 w + (w + 1) 2 = 7 w + 2. (A small
+  // minibatch keeps its activations, 16 × (w + 6) values, within their own bound.)
+  c.batch_size = 16;
+  c.hidden_layers = {(536870912 - 2) / 7};
+  EXPECT_EQ(refusal(c), "");
+  c.hidden_layers = {(536870912 - 2) / 7 + 1};
+  EXPECT_THAT(refusal(c), HasSubstr("hidden_layers"));
+  c.hidden_layers = {40000, 40000};  // no width too wide, their product is
+  EXPECT_THAT(refusal(c), HasSubstr("hidden_layers"));
+}
+
+TEST(Validation, AMinibatchsActivationsAreBoundedAt2To31Values) {
+  Config c = make_preset("ngdqn-cg", "CartPole-v0");
+  c.memory_size = 100000000;
+  c.batch_size = 100000000;  // × (4 + 64 + 2) units
+  EXPECT_THAT(refusal(c), HasSubstr("batch_size: a minibatch's activations"));
+  c.batch_size = 2147483648 / 70;
+  EXPECT_EQ(refusal(c), "");
+}
+
+TEST(Validation, WhatTheNaturalGradientSolverFormsIsBoundedAt2To31Values) {
+  Config c = make_preset("ngdqn-cg", "CartPole-v0");
+  c.hidden_layers = {20000};  // P = 140,002: matrix-free CG needs no P × P matrix
+  EXPECT_EQ(refusal(c), "");
+  c.solver = "cholesky";  // the explicit F: P² = 2·10¹⁰ values
+  EXPECT_THAT(refusal(c), HasSubstr("solver: the cholesky solver's explicit F"));
+  c = make_preset("ngdqn-cg", "CartPole-v0");
+  c.solver = "woodbury";  // the Gram J Jᵀ of (2 n)² values
+  c.memory_size = c.batch_size = 25000;
+  EXPECT_THAT(refusal(c), HasSubstr("solver: the woodbury solver's Gram"));
+  c.memory_size = c.batch_size = 23000;
+  EXPECT_EQ(refusal(c), "");
+  // The paper's largest network, LunarLander's [256, 128], with an exact solver: 1.3·10⁹ values.
+  c = make_preset("ngdqn-cg", "LunarLander-v2");
+  c.solver = "cholesky";
+  EXPECT_EQ(refusal(c), "");
+}
+
+TEST(Validation, AConfigJsonBeyondTheBoundsIsRefusedNamingTheField) {
+  auto j = to_json(make_preset("ngdqn-cg", "CartPole-v0"));
+  j["memory_size"] = 2000000000;
+  try {
+    config_from_json(j);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("memory_size"));
   }
 }
 

@@ -67,6 +67,14 @@ struct EnumNames<agent::ClipKind> {
 
 namespace fisherkit::agent {
 
+/// The most values (doubles or integers) one store of a run may hold: the replay memory, the
+/// parameter vectors together (θ, the target network's, Adam's two moments), a minibatch's
+/// activations, and an NGDQN solver's matrices (the explicit F and J, J, or the Gram J Jᵀ, as the
+/// method needs). 2^31 doubles are 16 GiB: far beyond the paper's runs (LunarLander's largest
+/// store, the explicit F of [256, 128], holds 1.3·10⁹), and small enough that a mistyped or corrupt
+/// configuration is refused by validate() instead of asking the machine for what it cannot give.
+inline constexpr std::int64_t kMaxStoreValues = std::int64_t{1} << 31;
+
 /// Every field needed to rerun a training run. The defaults are the in-class initialisers; names,
 /// ranges and documentation are the table in fields(), which config.json, `--set key=value`,
 /// validation and `ngdqn config` all read.
@@ -134,7 +142,9 @@ struct Config {
         field("seed", &C::seed, "run seed: initialisation, exploration, replay, resets"),
         field("episodes", &C::episodes, at_least(1), "episodes run by `train` (paper Table 1)"),
         field("algorithm", &C::algorithm, "optimiser: natural gradient (ngdqn) or Adam (dqn)"),
-        field("hidden_layers", &C::hidden_layers, at_least(1), "hidden layer widths"),
+        field("hidden_layers", &C::hidden_layers, at_least(1),
+              "hidden layer widths (at most 2^29 parameters: a run keeps 4 vectors of them, 2^31 "
+              "values)"),
         field("activation", &C::activation, "hidden activation: tanh or relu (linear head)"),
         field("gamma", &C::gamma, closed(0, 1),
               "discount (Baselines' default, the paper's App. A)"),
@@ -142,8 +152,10 @@ struct Config {
               "false: a time-limit end is terminal (Gym of the era)"),
         field("loss", &C::loss, "TD loss: squared (NGDQN) or huber (Baselines' DQN)"),
         field("huber_delta", &C::huber_delta, greater_than(0), "Huber loss threshold"),
-        field("memory_size", &C::memory_size, at_least(1), "replay memory capacity"),
-        field("batch_size", &C::batch_size, at_least(1), "minibatch size n"),
+        field("memory_size", &C::memory_size, at_least(1),
+              "replay memory capacity (memory_size x (2 x observations + 3) values at most 2^31)"),
+        field("batch_size", &C::batch_size, at_least(1),
+              "minibatch size n (n x the units of all layers at most 2^31)"),
         field("sample_with_replacement", &C::sample_with_replacement,
               "uniform sampling with replacement (Baselines' replay_buffer.py; NGDQN's sampler "
               "was never published, so the same default serves both)"),
@@ -165,7 +177,9 @@ struct Config {
         field("learning_rate", &C::learning_rate, greater_than(0), "step size alpha"),
         field("learning_rate_decay", &C::learning_rate_decay, closed_open(0, 1),
               "alpha <- alpha (1 - decay) after every update (paper §5: 7e-5 NGDQN; 0 DQN)"),
-        field("solver", &C::solver, "the natural-gradient solve method (solvers' registry)"),
+        field("solver", &C::solver,
+              "the natural-gradient solve method (solvers' registry; what it forms at most 2^31 "
+              "values: the explicit F, J, or J J^T)"),
         field("solver_rtol", &C::solver_rtol, K::rtol_range, K::rtol_doc),
         field("solver_maxit", &C::solver_maxit, K::maxit_range, K::maxit_doc),
         field("damping", &C::damping, at_least(0), "initial damping d (Pascanu's damp)"),
@@ -210,7 +224,9 @@ Config config_from_json(const nlohmann::json& j);
 /// values and out-of-range results throw std::invalid_argument.
 void apply_override(Config& c, std::string_view assignment);
 
-/// Throws std::invalid_argument listing every out-of-range or unknown value.
+/// Throws std::invalid_argument listing every out-of-range or unknown value, and every store of
+/// the run that would hold more than kMaxStoreValues values (named by the field that sizes it:
+/// memory_size, hidden_layers, batch_size, solver).
 void validate(const Config& c);
 
 /// The solver names an NGDQN run accepts: every registered method.
