@@ -47,10 +47,11 @@ if(FISHERKIT_FUZZ)
     target_link_libraries(fuzz_${t} PRIVATE ${fuzz_lib_${t}})
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     add_dependencies(fuzzers fuzz_${t})
-    # The agent's readers are fixed elsewhere: CI tolerates their reported exceptions
-    # (tolerance.hpp) and still fails on memory errors and undefined behaviour.
+    # An allocation above 256 MiB fails (std::bad_alloc, agent_allocation.cpp) rather than
+    # counting against libFuzzer's RSS limit: a reader that sizes a buffer on the word of a
+    # corrupt file still crashes the target, as an exception it does not document.
     add_test(NAME fuzz_${t}
-             COMMAND ${CMAKE_COMMAND} -E env FISHERKIT_FUZZ_TOLERATE=1
+             COMMAND ${CMAKE_COMMAND} -E env
                      ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=256
                      bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh
                      $<TARGET_FILE:fuzz_${t}> ${FISHERKIT_FUZZ_SECONDS} ${fuzz_work}/${t}
