@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 using namespace fisherkit::agent;
 using ::testing::HasSubstr;
@@ -69,6 +70,19 @@ TEST(TdTargets, TerminalTransitionsNeverBootstrap) {
   EXPECT_DOUBLE_EQ(y[1], -2.0);
   EXPECT_DOUBLE_EQ(y[2], 0.5 + 0.9 * qn.row(2).maxCoeff());
 }
+
+// td_targets leaves ws pointing at batch.next_states (Mlp::forward keeps a pointer to its
+// states): a temporary batch would dangle, so it does not compile.
+template <class B>
+concept TdTargetsTakes = requires(const fisherkit::fisher::Mlp& net, const Eigen::VectorXd& theta,
+                                  B&& batch, fisherkit::fisher::MlpWorkspace& ws,
+                                  Eigen::VectorXd& targets) {
+  td_targets(net, theta, std::forward<B>(batch), 0.9, ws, targets);
+};
+static_assert(TdTargetsTakes<const Batch&>);
+static_assert(TdTargetsTakes<Batch&>);
+static_assert(!TdTargetsTakes<Batch>);
+static_assert(!TdTargetsTakes<Batch&&>);
 
 TEST(TdTargets, TimeLimitEndsAreTerminalUnlessBootstrappingIsAsked) {
   EXPECT_TRUE(is_terminal(true, false, false));
