@@ -70,11 +70,23 @@ TEST(MethodRegistry, AMethodIsRefusedASystemThatLacksWhatItNeeds) {
 }
 
 // Every method on (s JᵀJ + d I) x = b, with J of 12 × 9, from an explicit J and from the explicit
-// matrix, against the dense solution.
+// matrix where that gives one of the method's inputs, against the dense solution.
 struct Case {
   const MethodInfo* method;
   bool from_factor;
 };
+
+// Whether a case's source gives one of the method's inputs: an explicit J gives every input, an
+// explicit matrix products and itself (woodbury, which needs J, cannot work from it).
+bool source_gives_an_input(const MethodInfo& m, bool from_factor) {
+  static const Matrix one = Matrix::Identity(1, 1);
+  const FactorSystem factor(one);
+  const MatrixSystem matrix(one);
+  const SystemSource& source = from_factor ? static_cast<const SystemSource&>(factor) : matrix;
+  for (Input i : m.inputs)
+    if (source.provides(i)) return true;
+  return false;
+}
 
 class EveryMethod : public ::testing::TestWithParam<Case> {};
 
@@ -91,12 +103,6 @@ TEST_P(EveryMethod, SolvesTheDampedSystemFromEachSourceItAccepts) {
   FactorSystem factor(j);
   MatrixSystem matrix(a);
   SystemSource& source = c.from_factor ? static_cast<SystemSource&>(factor) : matrix;
-  const bool accepted = [&] {
-    for (Input i : c.method->inputs)
-      if (source.provides(i)) return true;
-    return false;
-  }();
-  if (!accepted) GTEST_SKIP() << "this source gives none of the method's inputs";
 
   MethodSettings settings;
   settings.rtol = 1e-12;
@@ -112,10 +118,13 @@ TEST_P(EveryMethod, SolvesTheDampedSystemFromEachSourceItAccepts) {
   EXPECT_TRUE(again.x == first.x);
 }
 
+// The combinations whose source gives none of the method's inputs are left out: they are not
+// solves (the method refuses them, as the test below checks).
 std::vector<Case> every_case() {
   std::vector<Case> cases;
   for (const MethodInfo* m : methods())
-    for (bool f : {true, false}) cases.push_back({m, f});
+    for (bool f : {true, false})
+      if (source_gives_an_input(*m, f)) cases.push_back({m, f});
   return cases;
 }
 
@@ -126,6 +135,29 @@ INSTANTIATE_TEST_SUITE_P(Registry, EveryMethod, ::testing::ValuesIn(every_case()
                              if (ch == '-') ch = '_';
                            return name + (info.param.from_factor ? "_from_factor" : "_from_matrix");
                          });
+
+// Every method is solved from an explicit J; one that an explicit matrix cannot serve refuses it
+// with std::invalid_argument naming the method, before it solves anything.
+TEST(MethodRegistry, ASourceGivingNoneOfAMethodsInputsIsRefused) {
+  const Matrix j = random_matrix(12, 9, 3);
+  const Matrix a = fisher_matrix(j, 1.0 / 12.0, 0);
+  const Vector b = random_vector(9, 4);
+  ASSERT_NE(find_method("woodbury"), nullptr);
+  EXPECT_FALSE(source_gives_an_input(*find_method("woodbury"), false));
+  for (const MethodInfo* m : methods()) {
+    SCOPED_TRACE(std::string(m->name));
+    EXPECT_TRUE(source_gives_an_input(*m, true));
+    if (source_gives_an_input(*m, false)) continue;
+    MatrixSystem matrix(a);
+    SolveResult r;
+    try {
+      m->make(MethodSettings{})->solve(matrix, b, 0.5, r);
+      ADD_FAILURE() << "solved from a source that gives none of its inputs";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("the " + std::string(m->name) + " method needs"));
+    }
+  }
+}
 
 TEST(KrylovSettings, RangesComeFromTheTable) {
   EXPECT_NO_THROW(validate(KrylovSettings{}));
