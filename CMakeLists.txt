@@ -17,6 +17,10 @@ option(FISHERKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(FISHERKIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FISHERKIT_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(FISHERKIT_FUZZ "Build the libFuzzer targets of fuzz/ (clang; ASan and UBSan everywhere)" OFF)
+# OFF here, so that a package built from this tree runs on any x86-64 unless its builder asks for
+# more; scripts/build.sh (the Quick start, CI) turns it ON, because the study's runs and
+# benchmarks are made on the machine that builds them.
+option(FISHERKIT_NATIVE "Compile for the building machine's processor (-march=native)" OFF)
 set(FISHERKIT_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with the golden reference data (tests read it in place)")
 
@@ -36,6 +40,36 @@ if(FISHERKIT_FUZZ)
                       -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# Every translation unit of the tree must target the same instruction set: Eigen's aligned
+# loads assume its allocation alignment (16 bytes with SSE2, 64 with AVX-512), so code of two
+# ISAs passing Eigen objects between them can fault. The same flag is exported to the installed
+# package's users for that reason (fisherkit::solvers' interface, solvers/CMakeLists.txt).
+set(FISHERKIT_ARCH_FLAGS "")
+if(FISHERKIT_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native FISHERKIT_COMPILER_HAS_MARCH_NATIVE)
+  if(FISHERKIT_COMPILER_HAS_MARCH_NATIVE)
+    set(FISHERKIT_ARCH_FLAGS -march=native)
+    # GCC before 12.3 warns about its own AVX-512 headers (GCC bug 105593: the self-initialised
+    # "undefined" operand of the _mm512 intrinsics, inlined through Eigen's reductions), hundreds
+    # of times a file. Only such a build loses the warning, and only here in the tree.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
+      include(CheckCXXSourceCompiles)
+      set(CMAKE_REQUIRED_FLAGS -march=native)
+      check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"
+                                FISHERKIT_NATIVE_HAS_AVX512)
+      unset(CMAKE_REQUIRED_FLAGS)
+      if(FISHERKIT_NATIVE_HAS_AVX512)
+        add_compile_options(-Wno-maybe-uninitialized)
+      endif()
+    endif()
+  else()
+    message(WARNING "FISHERKIT_NATIVE: ${CMAKE_CXX_COMPILER_ID} does not take -march=native; "
+                    "building for the compiler's default target")
+  endif()
+endif()
+add_compile_options(${FISHERKIT_ARCH_FLAGS})
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

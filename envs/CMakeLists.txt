@@ -7,7 +7,12 @@ set_target_properties(fisherkit_envs PROPERTIES EXPORT_NAME envs POSITION_INDEPE
 target_include_directories(fisherkit_envs PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(fisherkit_envs PUBLIC cxx_std_20)
-# Bit-for-bit agreement with Gym's float64 dynamics: no FMA contraction.
+# Bit-for-bit agreement with Gym's float64 dynamics: no FMA contraction. GCC contracts a * b + c
+# into one FMA by default in C++ whenever the target has FMA, so a native build (FISHERKIT_NATIVE)
+# would otherwise round differently from numpy. The flag covers only what the compiler contracts:
+# the sources here use no Eigen (whose packet code calls FMA intrinsics under -mfma whatever this
+# says) and no explicit std::fma, and their libm calls are glibc's own, chosen by the processor
+# at run time the same way in either build. This keeps envs the same bit for bit native or not.
 target_compile_options(fisherkit_envs PRIVATE -ffp-contract=off)
 target_link_libraries(fisherkit_envs PRIVATE box2d::box2d)
 

@@ -10,6 +10,9 @@ target_include_directories(fisherkit_solvers PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(fisherkit_solvers PUBLIC cxx_std_20)
 target_link_libraries(fisherkit_solvers PUBLIC Eigen3::Eigen CHOLMOD::CHOLMOD)
+# The tree compiles with FISHERKIT_ARCH_FLAGS already (top-level CMakeLists.txt); a program built
+# against the installed package gets them too, so its Eigen objects and ours agree on alignment.
+target_compile_options(fisherkit_solvers INTERFACE $<INSTALL_INTERFACE:${FISHERKIT_ARCH_FLAGS}>)
 
 install(TARGETS fisherkit_solvers EXPORT fisherkitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

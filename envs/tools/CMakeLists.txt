@@ -3,3 +3,7 @@
 find_package(CLI11 REQUIRED)
 add_executable(env_rollout env_rollout.cpp rollout_actions.cpp rollout_csv.cpp rollout_policy.cpp)
 target_link_libraries(env_rollout PRIVATE fisherkit::envs CLI11::CLI11)
+# As envs itself (envs/CMakeLists.txt): the random policy's continuous actions are computed here
+# (uniform_real_distribution's a + (b - a) u), and must not become FMAs in a native build, so
+# that a rollout is the same bit for bit native or portable.
+target_compile_options(env_rollout PRIVATE -ffp-contract=off)
