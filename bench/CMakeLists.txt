@@ -13,6 +13,10 @@ if(FISHERKIT_BUILD_BENCHMARKS)
       target_link_libraries(bench_${area} PRIVATE fisherkit::${area} benchmark::benchmark)  # each suite has its own main.cpp (custom context)
     endif()
   endforeach()
+  # Every suite's JSON context names the build's instruction set (solvers' build_info).
+  if(TARGET bench_envs)
+    target_link_libraries(bench_envs PRIVATE fisherkit::solvers)
+  endif()
   # bench_solvers --fisher-log: every solver on logged operators, timed as the study times them.
   if(TARGET bench_solvers AND TARGET fisherkit_bench)
     target_link_libraries(bench_solvers PRIVATE fisherkit::bench fisherkit::fisher)

@@ -13,6 +13,10 @@ target_link_libraries(fisherkit_solvers PUBLIC Eigen3::Eigen CHOLMOD::CHOLMOD)
 # The tree compiles with FISHERKIT_ARCH_FLAGS already (top-level CMakeLists.txt); a program built
 # against the installed package gets them too, so its Eigen objects and ours agree on alignment.
 target_compile_options(fisherkit_solvers INTERFACE $<INSTALL_INTERFACE:${FISHERKIT_ARCH_FLAGS}>)
+# build_info() reports whether -march=native was given; the ISA it reads from the compiler.
+if(FISHERKIT_ARCH_FLAGS)
+  set_property(SOURCE src/build_info.cpp APPEND PROPERTY COMPILE_DEFINITIONS FISHERKIT_BUILT_NATIVE)
+endif()
 
 install(TARGETS fisherkit_solvers EXPORT fisherkitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -11,6 +11,7 @@
 #include "fisherkit/envs/acrobot.hpp"
 #include "fisherkit/envs/cartpole.hpp"
 #include "fisherkit/envs/env.hpp"
+#include "fisherkit/solvers/build_info.hpp"
 
 namespace {
 
@@ -123,6 +124,10 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("Advance/Acrobot", BM_Advance<Acrobot>);
   benchmark::AddCustomContext("fisherkit_envs",
                               "gym 0.26.2 semantics, float64 state, libm pow/sin/cos");
+  const fisherkit::solvers::BuildInfo build = fisherkit::solvers::build_info();
+  benchmark::AddCustomContext("fisherkit_build", build.native ? "native" : "portable");
+  benchmark::AddCustomContext("fisherkit_isa", build.isa);
+  benchmark::AddCustomContext("fisherkit_isa_features", build.features);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -1,6 +1,7 @@
 // bench_solvers: Google Benchmark main with the numerical library versions in the JSON context.
 #include "fisher_log_benchmarks.hpp"
 #include "fisherkit/bench/run_info.hpp"
+#include "fisherkit/solvers/build_info.hpp"
 #include "fisherkit/solvers/versions.hpp"
 
 #include <benchmark/benchmark.h>
@@ -30,6 +31,10 @@ int main(int argc, char** argv) {
                               "none: the Krylov solvers' vector work is fused loops, "
                               "the Fisher operator is Eigen GEMV");
   benchmark::AddCustomContext("git_revision", fisherkit::bench::build_git_revision());
+  const fisherkit::solvers::BuildInfo build = fisherkit::solvers::build_info();
+  benchmark::AddCustomContext("fisherkit_build", build.native ? "native" : "portable");
+  benchmark::AddCustomContext("fisherkit_isa", build.isa);
+  benchmark::AddCustomContext("fisherkit_isa_features", build.features);
   benchmark::AddCustomContext("hdf5_version",
                               fisherkit::bench::library_versions()["hdf5"].get<std::string>());
   // --fisher-log FILE.h5 [--snapshots 0,5,9]: the solvers on operators logged from training.
