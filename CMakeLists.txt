@@ -106,4 +106,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fisherkitConfigVers
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fisherkitConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/fisherkitConfigVersion.cmake
               cmake/FindCHOLMOD.cmake
+              cmake/FindSleef.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fisherkit)

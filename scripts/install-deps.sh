@@ -12,6 +12,7 @@ packages=(
   libbenchmark-dev       # Google Benchmark suites
   libbenchmark-tools python3-scipy  # Google Benchmark's compare.py, which must read our JSON
   libhdf5-dev            # the Fisher log
+  libsleef-dev           # vectorised double tanh for the networks (Eigen 3.4 has none)
   libbox2d-dev           # LunarLander physics (Box2D 2.4.1)
   libcli11-dev           # command-line parsing
   nlohmann-json3-dev     # JSON summaries and configs

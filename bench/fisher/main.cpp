@@ -2,6 +2,7 @@
 // Run: bench_fisher [--benchmark_filter=FisherVector] [--benchmark_out=f.json
 //      --benchmark_out_format=json]. The argument net indexes the networks in the context.
 
+#include "fisherkit/fisher/vector_tanh.hpp"
 #include "fisherkit/solvers/build_info.hpp"
 #include "fisherkit/solvers/versions.hpp"
 
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("fisherkit_networks", fisherkit::fisher::bench_network_names());
   benchmark::AddCustomContext("eigen", fisherkit::solvers::eigen_version());
   benchmark::AddCustomContext("fisherkit_fisher", "tanh hidden layers, float64, Eigen GEMM");
+  benchmark::AddCustomContext("fisherkit_tanh",
+                              std::string(fisherkit::fisher::tanh_implementation()));
   const fisherkit::solvers::BuildInfo build = fisherkit::solvers::build_info();
   benchmark::AddCustomContext("fisherkit_build", build.native ? "native" : "portable");
   benchmark::AddCustomContext("fisherkit_isa", build.isa);

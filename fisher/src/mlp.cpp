@@ -1,5 +1,6 @@
 #include "fisherkit/fisher/mlp.hpp"
 
+#include "fisherkit/fisher/vector_tanh.hpp"
 #include "gemm.hpp"
 
 #include <cmath>
@@ -131,8 +132,8 @@ void Mlp::forward(ConstVectorRef theta, const Matrix& states, MlpWorkspace& ws) 
     Matrix& d = ws.d_[l + 1];
     d.resize(n, fan_out(l));
     if (spec_.activation == Activation::tanh) {
-      z = z.array().tanh();
-      d = 1.0 - z.array().square();
+      tanh_in_place({z.data(), static_cast<std::size_t>(z.size())});
+      d = 1.0 - z.array().square();  // tanh' from the activations just stored, no second tanh
     } else {
       d = (z.array() > 0.0).cast<double>();
       z = z.cwiseMax(0.0);
