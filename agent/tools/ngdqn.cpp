@@ -16,6 +16,7 @@
 #include "fisherkit/agent/progress.hpp"
 #include "fisherkit/agent/run_summary.hpp"
 #include "fisherkit/agent/trainer.hpp"
+#include "fisherkit/fisher/build_json.hpp"
 #include "fisherkit/solvers/field_table_json.hpp"
 
 #include <CLI/CLI.hpp>
@@ -58,16 +59,19 @@ struct RunOptions {
   }
 };
 
+// run.json: the options, and the build that trained (a resume by another build continues with
+// other numbers; a folder from before the key has none).
 nlohmann::json to_json(const RunOptions& r) {
   nlohmann::json j = nlohmann::json::object();
   fisherkit::solvers::fields_to_json(r, j);
+  j["build"] = fisherkit::fisher::build_json();
   return j;
 }
 
 RunOptions run_options_from(const nlohmann::json& j) {
   if (!j.is_object()) throw BadInput("run.json must hold a JSON object");
   for (const auto& [key, value] : j.items())
-    if (!fisherkit::solvers::has_field<RunOptions>(key))
+    if (!fisherkit::solvers::has_field<RunOptions>(key) && key != "build")
       throw BadInput("run.json: unknown key '" + key + "'");
   RunOptions r;
   try {
@@ -76,6 +80,17 @@ RunOptions run_options_from(const nlohmann::json& j) {
     throw BadInput(std::string("run.json: ") + e.what());
   }
   return r;  // ranges: check_run_options, in the words of the options that set them
+}
+
+// Not an error: resuming on another machine or build is legitimate, but the episodes after the
+// checkpoint will not be the ones an uninterrupted run would have given.
+void warn_if_other_build(const fs::path& run_json, const nlohmann::json& recorded) {
+  const nlohmann::json current = fisherkit::fisher::build_json();
+  if (!recorded.contains("build") || recorded["build"] == current) return;
+  std::fprintf(stderr,
+               "ngdqn: warning: %s was written by another build (%s; this one: %s): the resumed "
+               "episodes will differ from an uninterrupted run's\n",
+               run_json.string().c_str(), recorded["build"].dump().c_str(), current.dump().c_str());
 }
 
 void check_run_options(const RunOptions& run) {
@@ -341,7 +356,9 @@ int main(int argc, char** argv) {
       RunOptions r;
       try {
         c = config_from_json(read_json(dir / "config.json"));
-        r = run_options_from(read_json(dir / "run.json"));
+        const nlohmann::json recorded = read_json(dir / "run.json");
+        r = run_options_from(recorded);
+        warn_if_other_build(dir / "run.json", recorded);
       } catch (const nlohmann::json::exception& e) {
         throw BadInput(dir.string() + ": " + e.what());
       }

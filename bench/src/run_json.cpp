@@ -1,6 +1,7 @@
 #include "fisherkit/bench/run_json.hpp"
 
 #include "fisherkit/bench/run_info.hpp"
+#include "fisherkit/fisher/build_json.hpp"
 
 #include <fisherkit/solvers/field_table_json.hpp>
 
@@ -13,9 +14,9 @@ namespace fisherkit::bench {
 
 namespace {
 // What run_json writes besides the settings.
-constexpr std::string_view kInfoKeys[] = {"tool",         "reference_step",  "timing",
-                                          "updates",      "wall_seconds",    "cpu_model",
-                                          "git_revision", "library_versions"};
+constexpr std::string_view kInfoKeys[] = {"tool",         "reference_step",   "timing",
+                                          "updates",      "wall_seconds",     "cpu_model",
+                                          "git_revision", "library_versions", "build"};
 }  // namespace
 
 nlohmann::ordered_json run_json(const RunSettings& s, std::optional<std::int64_t> updates,
@@ -34,6 +35,7 @@ nlohmann::ordered_json run_json(const RunSettings& s, std::optional<std::int64_t
   j["cpu_model"] = cpu_model();
   j["git_revision"] = build_git_revision();
   j["library_versions"] = library_versions();
+  j["build"] = fisher::build_json();
   return j;
 }
 

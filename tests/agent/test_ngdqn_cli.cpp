@@ -147,6 +147,13 @@ TEST(Ngdqn, WritesConfigEpisodesAndSummary) {
   EXPECT_TRUE(summary["best_100_episode_average"].is_null());  // fewer than 100 episodes
   EXPECT_GT(summary["total_steps"].get<int>(), 12);
   EXPECT_GT(summary["wall_seconds"].get<double>(), 0.0);
+  std::ifstream rj(dir / "run.json");
+  const auto run_json = nlohmann::json::parse(rj);
+  ASSERT_TRUE(run_json.contains("build")) << run_json.dump();
+  EXPECT_TRUE(run_json["build"]["native"].is_boolean());
+  EXPECT_THAT(run_json["build"]["isa"].get<std::string>(), ::testing::Not(::testing::IsEmpty()));
+  EXPECT_TRUE(run_json["build"]["features"].is_string());
+  EXPECT_THAT(run_json["build"]["tanh"].get<std::string>(), HasSubstr("Sleef_tanh"));
   // A second train into the same folder is refused unless forced.
   const auto again =
       run({"train", "--preset", "dqn", "--env", "CartPole-v0", "--out", dir.string()});
@@ -209,4 +216,45 @@ TEST(Ngdqn, AKilledRunResumesToTheSameEpisodesAndFisherLog) {
     EXPECT_EQ(sa.solve->x, sb.solve->x) << "snapshot " << i;
     EXPECT_EQ(sa.solve->solver, "minres-qlp");
   }
+}
+
+// run.json's "build" names the build that trained. --resume reads it: a folder from before the
+// key (none) resumes silently, another build's resumes with a warning (its numbers will differ),
+// and a misspelt key is still refused.
+TEST(Ngdqn, AResumeChecksTheBuildThatWroteTheRunFolder) {
+  const ScratchFolder scratch("agent_cli");
+  const fs::path dir = scratch / "run";
+  const auto first = run({"train", "--preset", "dqn", "--env", "CartPole-v0", "--episodes", "2",
+                          "--seed", "1", "--progress", "none", "--out", dir.string()});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  std::ifstream in(dir / "run.json");
+  const nlohmann::json recorded = nlohmann::json::parse(in);
+  in.close();
+  const auto resume_with = [&](const nlohmann::json& j) {
+    std::ofstream(dir / "run.json") << j.dump(2) << '\n';
+    return run({"train", "--resume", dir.string(), "--progress", "none"});
+  };
+
+  const auto same = resume_with(recorded);
+  EXPECT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_THAT(same.err, ::testing::Not(HasSubstr("another build")));
+
+  nlohmann::json before_the_key = recorded;
+  before_the_key.erase("build");
+  const auto old = resume_with(before_the_key);
+  EXPECT_EQ(old.exit_code, 0) << old.err;
+  EXPECT_THAT(old.err, ::testing::Not(HasSubstr("another build")));
+
+  nlohmann::json other = recorded;
+  other["build"]["isa"] = "x86-64-v1";
+  other["build"]["native"] = !recorded["build"]["native"].get<bool>();
+  const auto warned = resume_with(other);
+  EXPECT_EQ(warned.exit_code, 0) << warned.err;
+  EXPECT_THAT(warned.err, HasSubstr("written by another build"));
+
+  nlohmann::json misspelt = recorded;
+  misspelt["bulid"] = misspelt["build"];
+  const auto refused = resume_with(misspelt);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("unknown key 'bulid'"));
 }

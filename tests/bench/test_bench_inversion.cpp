@@ -126,6 +126,11 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
   EXPECT_EQ(run["seed"], 3);
   EXPECT_GT(run["wall_seconds"].get<double>(), 0);
   EXPECT_TRUE(run["library_versions"].contains("eigen"));
+  ASSERT_TRUE(run.contains("build"));
+  EXPECT_TRUE(run["build"]["native"].is_boolean());
+  EXPECT_FALSE(run["build"]["isa"].get<std::string>().empty()) << run["build"];
+  EXPECT_TRUE(run["build"]["features"].is_string());
+  EXPECT_NE(run["build"]["tanh"].get<std::string>().find("Sleef_tanh"), std::string::npos);
 }
 
 TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {

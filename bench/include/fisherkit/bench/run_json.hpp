@@ -60,8 +60,9 @@ struct RunSettings {
   }
 };
 
-/// The settings plus cpu_model, git_revision, library_versions, and the run's totals (updates
-/// compared, wall_seconds; null while the run is going).
+/// The settings plus cpu_model, git_revision, library_versions, build (fisher::build_json: native
+/// or portable, the instruction set, the tanh), and the run's totals (updates compared,
+/// wall_seconds; null while the run is going).
 nlohmann::ordered_json run_json(const RunSettings& settings, std::optional<std::int64_t> updates,
                                 std::optional<double> wall_seconds);
 
