@@ -77,8 +77,9 @@ TEST_F(BenchSolvers, ReportsEverySolverOnEachLoggedSnapshotWithCountersAndVersio
   const ToolRun r = bench(dir_ / "report.json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json report = read_json(dir_ / "report.json");
-  for (const char* key : {"eigen_version", "cholmod_version", "suitesparse_version", "hdf5_version",
-                          "git_revision"}) {
+  for (const char* key :
+       {"eigen_version", "cholmod_version", "suitesparse_version", "hdf5_version", "git_revision",
+        "fisherkit_build", "fisherkit_isa", "fisherkit_isa_features"}) {
     ASSERT_TRUE(report["context"].contains(key)) << key;
     EXPECT_FALSE(report["context"][key].get<std::string>().empty()) << key;
   }

@@ -1,6 +1,7 @@
 // The Google Benchmark suites run and report what their issues list: bench_fisher every product
 // for the paper's three networks at n = 32 and 128, bench_envs every environment, bench_solvers
 // every solver and estimator; each writes JSON whose context names the libraries measured.
+#include <fisherkit/solvers/build_info.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,14 @@ nlohmann::json report(const ScratchFolder& dir, const std::string& suite,
   return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
 }
 
+// Every suite's context names the build the timings come from (solvers/build_info.hpp).
+void expect_build_context(const nlohmann::json& context) {
+  const fisherkit::solvers::BuildInfo b = fisherkit::solvers::build_info();
+  EXPECT_EQ(context.value("fisherkit_build", ""), b.native ? "native" : "portable");
+  EXPECT_EQ(context.value("fisherkit_isa", ""), b.isa);
+  EXPECT_EQ(context.value("fisherkit_isa_features", ""), b.features);
+}
+
 TEST(BenchmarkSuites, BenchFisherTimesEveryProductForThePapersNetworksAtBothBatchSizes) {
   const auto names = listed("bench_fisher");
   for (const char* family :
@@ -59,6 +68,9 @@ TEST(BenchmarkSuites, BenchFisherTimesEveryProductForThePapersNetworksAtBothBatc
   ASSERT_FALSE(r.is_discarded());
   EXPECT_EQ(r["context"]["fisherkit_networks"], "0: 4-64-2, 1: 6-64-64-3, 2: 8-256-128-4");
   EXPECT_FALSE(r["context"]["eigen"].get<std::string>().empty());
+  expect_build_context(r["context"]);
+  EXPECT_NE(r["context"]["fisherkit_tanh"].get<std::string>().find("Sleef_tanh"),
+            std::string::npos);
   EXPECT_GE(r["benchmarks"].size(), 8u);
 }
 
@@ -73,6 +85,7 @@ TEST(BenchmarkSuites, BenchEnvsStepsEveryEnvironment) {
   const auto r = report(dir, "bench_envs", "CartPole-v0");
   ASSERT_FALSE(r.is_discarded());
   EXPECT_TRUE(r["context"].contains("fisherkit_envs"));
+  expect_build_context(r["context"]);
   ASSERT_EQ(r["benchmarks"].size(), 2u);
   for (const auto& b : r["benchmarks"]) EXPECT_GT(b["items_per_second"].get<double>(), 0.0);
 }
