@@ -178,21 +178,20 @@ TEST(EigenvalueEstimators, MisuseThrows) {
 // The start vectors come from Marsaglia's polar method on the engine's top 53 bits, not from
 // std::normal_distribution, so a seed gives the same estimates with every standard library. The
 // expected numbers were computed from that definition alone (an independent mt19937_64 and IEEE
-// doubles). EXPECT_DOUBLE_EQ, not EXPECT_EQ: a native build may contract u·u + v·v into an FMA,
-// which moves s, and so the draw, by an ulp.
+// doubles), in every build: the sum of squares is kept from becoming an FMA.
 TEST(StartVector, TheNormalDrawsArePinnedForSeeds0And42) {
   std::mt19937_64 zero(0);
   detail::PortableNormal a(zero);
-  EXPECT_DOUBLE_EQ(a(), -0x1.ece008b6223b9p-2);
-  EXPECT_DOUBLE_EQ(a(), 0x1.a17559eca5e3fp-4);
-  EXPECT_DOUBLE_EQ(a(), 0x1.0a30cee39725bp-4);
-  EXPECT_DOUBLE_EQ(a(), -0x1.5c78002cd6723p-1);
+  EXPECT_EQ(a(), -0x1.ece008b6223b9p-2);
+  EXPECT_EQ(a(), 0x1.a17559eca5e3fp-4);
+  EXPECT_EQ(a(), 0x1.0a30cee39725bp-4);
+  EXPECT_EQ(a(), -0x1.5c78002cd6723p-1);
   std::mt19937_64 forty_two(42);
   detail::PortableNormal b(forty_two);
-  EXPECT_DOUBLE_EQ(b(), 0x1.4b37d0b4daa8fp+0);
-  EXPECT_DOUBLE_EQ(b(), 0x1.68f438d8aec29p-1);
-  EXPECT_DOUBLE_EQ(b(), 0x1.978762f4a05dcp-2);
-  EXPECT_DOUBLE_EQ(b(), -0x1.25efc127557c4p-1);
+  EXPECT_EQ(b(), 0x1.4b37d0b4daa8fp+0);
+  EXPECT_EQ(b(), 0x1.68f438d8aec29p-1);
+  EXPECT_EQ(b(), 0x1.978762f4a05dcp-2);
+  EXPECT_EQ(b(), -0x1.25efc127557c4p-1);
 }
 
 TEST(StartVector, IsTheNormalisedDrawsInOrder) {

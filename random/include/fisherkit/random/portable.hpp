@@ -27,7 +27,11 @@ inline double unit(Engine& e) {
 
 /// low + (high − low)·u from one draw: uniform on [low, high) (high itself only by rounding).
 inline double uniform(Engine& e, double low, double high) {
-  return low + (high - low) * unit(e);
+  // The product is stored before the sum so that a build which contracts a·b + c into one FMA
+  // (GCC does under -march=native unless -ffp-contract=off) cannot fuse them: the draw is the
+  // definition's two roundings in every build, native or portable.
+  const volatile double scaled = (high - low) * unit(e);
+  return low + scaled;
 }
 
 /// low + ⌊u·(high − low)⌋ from one draw: an integer in [low, high), for high − low in [1, 2⁵³];

@@ -43,7 +43,10 @@ class PortableNormal {
     do {
       u = 2 * unit() - 1;
       v = 2 * unit() - 1;
-      s = u * u + v * v;
+      // Both squares are stored before the sum, so that no build contracts them into an FMA
+      // and the draws are the same native or portable.
+      const volatile double uu = u * u, vv = v * v;
+      s = uu + vv;
     } while (s >= 1 || s == 0);
     const double scale = std::sqrt(-2 * std::log(s) / s);
     spare_ = v * scale;

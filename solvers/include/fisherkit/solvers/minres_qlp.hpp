@@ -676,7 +676,10 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     ++s.itn;
     flag = detail::lanczos_step(op, d, opt.preconditioner, ws, s, solve);
     if (flag != QlpStop::running) break;
-    if (s.itn == 1 && s.betan == 0 && !precond) {
+    // β₂ = 0 in exact arithmetic; in floating point r2 = A v − α v is a rounding error, and
+    // whether it comes out exactly 0 depends on whether the build fuses the update into an FMA.
+    // At β₂ ≤ eps |α₁|, x = b / α₁ already has a relative residual at rounding level.
+    if (s.itn == 1 && s.betan <= detail::kEps * std::abs(s.alfa) && !precond) {
       flag = detail::first_step_eigenvector(ws, x, s, beta1);
       if (opt.record_history) hist.push_back(s.rnorm);
       break;
