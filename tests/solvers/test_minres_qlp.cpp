@@ -154,7 +154,7 @@ TEST(MinresQlp, KrylovJlMinimumLengthExample) {
   // b = (1, 2, 3, 1) it is (1, 1, 1, 0). Both are inconsistent (b₄ ≠ 0).
   const Matrix a = Eigen::Vector4d(1, 2, 3, 0).asDiagonal();
   for (const Vector& b :
-       {Vector(Eigen::Vector4d(1, 1, 1, 1)), Vector(Eigen::Vector4d(1, 2, 3, 1))}) {
+       {(Vector(4) << 1, 1, 1, 1).finished(), (Vector(4) << 1, 2, 3, 1).finished()}) {
     const SolveResult r = minres_qlp(make_operator(a), b);
     const Vector expected = Eigen::Vector4d(b(0) / 1, b(1) / 2, b(2) / 3, 0);
     EXPECT_TRUE(r.status == Status::least_squares_rtol || r.status == Status::least_squares_eps)

@@ -137,7 +137,7 @@ TEST(KrylovJlMinresQlp, WorkspaceReuseResetsTheStatistics) {
   const Matrix a2 = Eigen::Vector4d(10, 8, 5, 1).asDiagonal();
   MinresQlpWorkspace ws;
   SolveResult result;
-  minres_qlp(make_operator(a1), Vector(Eigen::Vector4d(1, 1, 1, 0.1)), {}, ws, result);
+  minres_qlp(make_operator(a1), (Vector(4) << 1, 1, 1, 0.1).finished(), {}, ws, result);
   minres_qlp(make_operator(a2), Vector::Ones(4), {}, ws, result);
   const SolveResult fresh = minres_qlp(make_operator(a2), Vector::Ones(4));
   EXPECT_TRUE(solved(result)) << result.message;
