@@ -60,7 +60,7 @@ TEST(TdTargets, TerminalTransitionsNeverBootstrap) {
   b.states = Eigen::MatrixXd::Random(3, 2);
   b.next_states = Eigen::MatrixXd::Random(3, 2);
   b.actions = Eigen::VectorXi::Zero(3);
-  b.rewards = Eigen::Vector3d(1.0, -2.0, 0.5);
+  b.rewards = (Eigen::VectorXd(3) << 1.0, -2.0, 0.5).finished();
   b.terminal = {0, 1, 0};
   fisherkit::fisher::MlpWorkspace ws;
   Eigen::VectorXd y(3);

@@ -205,7 +205,7 @@ inline System square_inconsistent(Eigen::Index n = 10) {
 inline System symmetric_inconsistent() {
   Matrix a(4, 4);
   a << 3, 2, -1, 5, 2, -2, 4, 0, -1, 4, 1, 3, 5, 0, 3, 5;
-  return {a.sparseView(), Eigen::Vector4d(1, -8, 5, 2)};
+  return {a.sparseView(), (Vector(4) << 1, -8, 5, 2).finished()};
 }
 
 /// square_preconditioned(n = 10): A = ones(n, n) + (n − 1) I, b = 10 [1, …, n], M⁻¹ = I / n.

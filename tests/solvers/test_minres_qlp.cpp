@@ -156,7 +156,7 @@ TEST(MinresQlp, KrylovJlMinimumLengthExample) {
   for (const Vector& b :
        {(Vector(4) << 1, 1, 1, 1).finished(), (Vector(4) << 1, 2, 3, 1).finished()}) {
     const SolveResult r = minres_qlp(make_operator(a), b);
-    const Vector expected = Eigen::Vector4d(b(0) / 1, b(1) / 2, b(2) / 3, 0);
+    const Vector expected = (Vector(4) << b(0) / 1, b(1) / 2, b(2) / 3, 0).finished();
     EXPECT_TRUE(r.status == Status::least_squares_rtol || r.status == Status::least_squares_eps)
         << to_string(r.status);
     EXPECT_LE((r.x - expected).norm(), 1e-12) << r.x.transpose();
