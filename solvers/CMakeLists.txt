@@ -1,5 +1,11 @@
 # fisherkit::solvers — header-first Krylov, dense, CHOLMOD and low-rank solvers.
-# Only Eigen (and SuiteSparse CHOLMOD) below this line.
+# Only Eigen, SuiteSparse CHOLMOD and BLAS/LAPACK below this line.
+
+# The dense methods' products and factorisations (dsyrk, dgemm, dpotrf, dgetrf/dgetri, dsyevd) run
+# on OpenBLAS, the BLAS/LAPACK CHOLMOD already runs on; asked for by name because blas.cpp sets
+# its thread count (openblas_set_num_threads).
+set(BLA_VENDOR OpenBLAS)
+find_package(LAPACK REQUIRED)
 file(GLOB FISHERKIT_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/methods/*.cpp)
 add_library(fisherkit_solvers STATIC ${FISHERKIT_SOLVERS_SOURCES})
@@ -9,7 +15,7 @@ target_include_directories(fisherkit_solvers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(fisherkit_solvers PUBLIC cxx_std_20)
-target_link_libraries(fisherkit_solvers PUBLIC Eigen3::Eigen CHOLMOD::CHOLMOD)
+target_link_libraries(fisherkit_solvers PUBLIC Eigen3::Eigen CHOLMOD::CHOLMOD LAPACK::LAPACK)
 
 install(TARGETS fisherkit_solvers EXPORT fisherkitTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

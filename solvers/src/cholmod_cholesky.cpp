@@ -1,5 +1,6 @@
 #include "fisherkit/solvers/cholmod_cholesky.hpp"
 
+#include "fisherkit/solvers/blas.hpp"
 #include "fisherkit/solvers/detail/exact_checks.hpp"
 
 #include <cholmod.h>
@@ -15,10 +16,12 @@ namespace {
 using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 // cholmod_start / cholmod_finish for the lifetime of one solver; CHOLMOD stays silent (errors
-// come back as statuses).
+// come back as statuses). Its supernodal factorisation calls the same OpenBLAS as the dense
+// methods, so it runs on their thread count (one by default, see blas.hpp).
 class Common {
  public:
   Common() {
+    detail::ensure_blas_defaults();
     cholmod_start(&c_);
     c_.print = 0;
   }
