@@ -64,6 +64,26 @@ TEST(DenseCholesky, AnIndefiniteMatrixIsNotPositiveDefinite) {
             Status::not_positive_definite);
 }
 
+TEST(DenseCholesky, ANegativePivotIsAStatusNamingTheLeadingMinorLapackStoppedAt) {
+  // dpotrf's own failure (info = 3), not the pivot-size test: the third pivot is -1.
+  Matrix a = Matrix::Identity(5, 5);
+  a(2, 2) = -1;
+  SolveResult r;
+  ASSERT_NO_THROW(r = dense_cholesky(a, Vector::Ones(5)));
+  EXPECT_EQ(r.status, Status::not_positive_definite);
+  EXPECT_NE(r.message.find("leading minor of order 3"), std::string::npos) << r.message;
+  EXPECT_FALSE(r.x.allFinite());
+  // Damping that shifts every eigenvalue above zero makes it factorisable.
+  EXPECT_EQ(dense_cholesky(a, Vector::Ones(5), 1.5).status, Status::solved_rtol);
+}
+
+TEST(DenseCholesky, RepeatedSolvesGiveTheSameBits) {
+  const Matrix a = spd_with_condition(200, 1e4, 12);
+  const Vector b = random_vector(200, 13);
+  const Vector first = dense_cholesky(a, b, 1e-3).x;
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(dense_cholesky(a, b, 1e-3).x == first);
+}
+
 TEST(DenseCholesky, HandlesOneByOneSystems) {
   EXPECT_DOUBLE_EQ(dense_cholesky(Matrix::Constant(1, 1, 4.0), Vector::Constant(1, 2.0)).x[0], 0.5);
   EXPECT_EQ(dense_cholesky(Matrix::Constant(1, 1, -4.0), Vector::Constant(1, 2.0)).status,

@@ -13,7 +13,7 @@ extern const MethodInfo eigen_method{
     /*singular_ok=*/true,
     /*needs_positive_damping=*/false,
     [](const MethodSettings&) {
-      return detail::make_stateless(eigen_method, [](SystemSource& s, ConstVectorRef b, double d) {
+      return detail::make_exact(eigen_method, [](SystemSource& s, ConstVectorRef b, double d) {
         return eigen_solve(s.matrix(), b, d);
       });
     }};

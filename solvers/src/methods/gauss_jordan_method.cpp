@@ -13,10 +13,10 @@ extern const MethodInfo gauss_jordan_method{
     /*singular_ok=*/false,
     /*needs_positive_damping=*/false,
     [](const MethodSettings&) {
-      return detail::make_stateless(gauss_jordan_method,
-                                    [](SystemSource& s, ConstVectorRef b, double d) {
-                                      return gauss_jordan_solve(s.matrix(), b, d);
-                                    });
+      return detail::make_exact(gauss_jordan_method,
+                                [](SystemSource& s, ConstVectorRef b, double d) {
+                                  return gauss_jordan_solve(s.matrix(), b, d);
+                                });
     }};
 
 }  // namespace fisherkit::solvers

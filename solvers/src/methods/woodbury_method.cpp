@@ -13,14 +13,13 @@ extern const MethodInfo woodbury_method{
     /*singular_ok=*/false,
     /*needs_positive_damping=*/true,
     [](const MethodSettings& settings) {
-      return detail::make_stateless(
-          woodbury_method,
-          [steps = settings.refinement_steps](SystemSource& s, ConstVectorRef b, double d) {
-            WoodburyOptions o;
-            o.scale = s.factor_scale();
-            o.refinement_steps = steps;
-            return woodbury_solve(SourceFactor(s), b, d, o);
-          });
+      return detail::make_exact(woodbury_method, [steps = settings.refinement_steps](
+                                                     SystemSource& s, ConstVectorRef b, double d) {
+        WoodburyOptions o;
+        o.scale = s.factor_scale();
+        o.refinement_steps = steps;
+        return woodbury_solve(SourceFactor(s), b, d, o);
+      });
     }};
 
 }  // namespace fisherkit::solvers

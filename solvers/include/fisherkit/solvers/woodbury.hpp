@@ -10,11 +10,11 @@
 // G once and keeps it (and the Cholesky of the last damping value) across solves; woodbury_solve is
 // the one-shot form.
 
+#include "fisherkit/solvers/blas.hpp"
+#include "fisherkit/solvers/dense_cholesky.hpp"
 #include "fisherkit/solvers/detail/exact_checks.hpp"
 #include "fisherkit/solvers/low_rank_factor.hpp"
 #include "fisherkit/solvers/solve_result.hpp"
-
-#include <Eigen/Cholesky>
 
 #include <cmath>
 #include <optional>
@@ -120,25 +120,24 @@ class WoodburySolver {
     return r;
   }
 
-  // Factorises K = s G + d I unless the last call already did for this damping value.
+  // Factorises K = s G + d I (dpotrf) unless the last call already did for this damping value.
   std::optional<SolveResult> factorize(double damping) {
     if (factored_damping_ == damping) return std::nullopt;
     factored_damping_.reset();
-    Matrix k = options_.scale * gram_;
-    k.diagonal().array() += damping;
-    const double tol = detail::pivot_tolerance(k.rows(), k.cwiseAbs().maxCoeff());
-    llt_.compute(k);
-    const Eigen::Index m = k.rows();
-    if (llt_.info() != Eigen::Success) {
+    k_ = options_.scale * gram_;
+    k_.diagonal().array() += damping;
+    const Eigen::Index m = k_.rows();
+    const detail::CholeskyPivots pivots = detail::cholesky_in_place(k_);
+    if (pivots.info > 0) {
       return detail::failure(size(), Status::not_positive_definite,
                              "woodbury: s J Jᵀ + d I is not positive definite");
     }
-    const double min_pivot = llt_.matrixLLT().diagonal().array().square().minCoeff();
-    if (!(min_pivot > tol)) {
-      return detail::failure(size(), Status::not_positive_definite,
-                             "woodbury: a pivot of s J Jᵀ + d I (" + detail::format(min_pivot) +
-                                 ") is negligible against m * eps * max|K| = " +
-                                 detail::format(tol) + " (m = " + std::to_string(m) + ")");
+    if (!pivots.ok()) {
+      return detail::failure(
+          size(), Status::not_positive_definite,
+          "woodbury: a pivot of s J Jᵀ + d I (" + detail::format(pivots.min_pivot) +
+              ") is negligible against m * eps * max|K| = " + detail::format(pivots.tolerance) +
+              " (m = " + std::to_string(m) + ")");
     }
     factored_damping_ = damping;
     return std::nullopt;
@@ -149,7 +148,7 @@ class WoodburySolver {
     u_.resize(rows());
     factor_->multiply(b, u_);
     if (!u_.allFinite()) return false;
-    llt_.solveInPlace(u_);
+    lapack::potrs_lower(k_, u_);
     factor_->multiply_transpose(u_, out);
     if (!out.allFinite()) return false;
     out = (b - options_.scale * out) / damping;
@@ -168,7 +167,7 @@ class WoodburySolver {
   WoodburyOptions options_;
   Matrix gram_;
   bool gram_finite_ = true;
-  Eigen::LLT<Matrix> llt_;
+  Matrix k_;  // the Cholesky factor of s G + d I in its lower triangle
   std::optional<double> factored_damping_;
   Vector u_;
 };
