@@ -1,5 +1,7 @@
 #include "fisherkit/fisher/jacobian.hpp"
 
+#include "fisherkit/solvers/blas.hpp"
+
 #include <stdexcept>
 
 namespace fisherkit::fisher {
@@ -38,11 +40,11 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
   // Accumulated in output-major order (row a·n + i), permuted at the end.
   Matrix om = Matrix::Zero(m, m);
   Matrix hh(n, n);
-  Matrix dd(m, m);
+  Matrix dd = Matrix::Zero(m, m);  // dsyrk fills the lower triangle; the upper stays zero
   for (int l = 0; l < L; ++l) {
     const Matrix& h = ws.layer_input(l);
     hh.setConstant(1.0);  // the bias column of [h; 1]
-    hh.selfadjointView<Eigen::Lower>().rankUpdate(h);
+    solvers::blas::syrk_lower(solvers::blas::Op::none, 1.0, h, 1.0, hh);
     hh.triangularView<Eigen::StrictlyUpper>() = hh.transpose();
     if (l == L - 1) {
       // Output layer: δ_{ia} = e_a, so only the diagonal output blocks get H Hᵀ + 1.
@@ -50,8 +52,7 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
       continue;
     }
     const Matrix& seed = ws.output_seed(l);
-    dd.setZero();
-    dd.selfadjointView<Eigen::Lower>().rankUpdate(seed);
+    solvers::blas::syrk_lower(solvers::blas::Op::none, 1.0, seed, 0.0, dd);
     for (Eigen::Index b = 0; b < k; ++b)
       for (Eigen::Index a = b; a < k; ++a)
         om.block(a * n, b * n, n, n).array() += dd.block(a * n, b * n, n, n).array() * hh.array();
@@ -73,9 +74,8 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
 Matrix fisher_from_jacobian(const Matrix& jac, Eigen::Index batch_size, double beta) {
   if (batch_size <= 0)
     throw std::invalid_argument("fisher_from_jacobian: batch size must be positive");
-  Matrix f = Matrix::Zero(jac.cols(), jac.cols());
-  f.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose(), beta * beta / batch_size);
-  f.triangularView<Eigen::StrictlyUpper>() = f.transpose();
+  Matrix f;
+  solvers::scaled_jtj(jac, beta * beta / static_cast<double>(batch_size), f);
   return f;
 }
 

@@ -2,6 +2,7 @@
 // The factor concept of the exact low-rank (Woodbury / Gram) solver, for A = s Jᵀ J + d I with J
 // of m rows and p columns. The `fisher` library implements it without ever forming J.
 
+#include "fisherkit/solvers/blas.hpp"
 #include "fisherkit/solvers/linear_operator.hpp"
 
 namespace fisherkit::solvers {
@@ -27,11 +28,7 @@ class DenseFactor {
   void multiply_transpose(ConstVectorRef u, VectorRef v) const {
     v.noalias() = j_->transpose() * u;
   }
-  void gram(Matrix& g) const {
-    g.setZero(j_->rows(), j_->rows());
-    g.selfadjointView<Eigen::Lower>().rankUpdate(*j_);
-    g.triangularView<Eigen::StrictlyUpper>() = g.transpose();
-  }
+  void gram(Matrix& g) const { scaled_jjt(*j_, 1.0, g); }
   const Matrix& matrix() const { return *j_; }
 
  private:

@@ -5,6 +5,7 @@
 // give: a Matrix Market file holds A or J, a Fisher operator (fisher::FisherSystem) gives all four.
 // A source builds what it is asked for on request, so a method's cost includes what it builds.
 
+#include "fisherkit/solvers/blas.hpp"
 #include "fisherkit/solvers/linear_operator.hpp"
 
 #include <array>
@@ -96,11 +97,9 @@ class FactorSystem final : public SystemSource {
   }
   const Matrix& matrix() override {
     if (a_.size() == 0) {
-      if (average_) {
-        a_ = j_->transpose() * (*j_) / static_cast<double>(j_->rows());
-      } else {
-        a_ = j_->transpose() * (*j_) * scale_;
-      }
+      // The average 1/m is applied as a division here too, so A is (JᵀJ)/m entry by entry.
+      scaled_jtj(*j_, average_ ? 1.0 : scale_, a_);
+      if (average_) a_ /= static_cast<double>(j_->rows());
     }
     return a_;
   }
@@ -111,11 +110,7 @@ class FactorSystem final : public SystemSource {
   void factor_multiply_transpose(ConstVectorRef u, VectorRef v) override {
     v.noalias() = j_->transpose() * u;
   }
-  void gram(Matrix& g) override {
-    g.setZero(j_->rows(), j_->rows());
-    g.selfadjointView<Eigen::Lower>().rankUpdate(*j_);
-    g.triangularView<Eigen::StrictlyUpper>() = g.transpose();
-  }
+  void gram(Matrix& g) override { scaled_jjt(*j_, 1.0, g); }
 
  private:
   const Matrix* j_;
