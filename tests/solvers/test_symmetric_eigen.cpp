@@ -7,6 +7,7 @@
 
 #include <Eigen/SVD>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -89,6 +90,27 @@ TEST(SymmetricEigen, OneByOneZeroRhsAndNonFiniteInput) {
   Vector b = Vector::Ones(3);
   b[1] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(eigen_solve(Matrix::Identity(3, 3), b).status, Status::non_finite);
+}
+
+TEST(SymmetricEigen, ANonFiniteMatrixLeavesNoEigenvaluesToMistakeForNumbers) {
+  Matrix a = Matrix::Identity(4, 4);
+  a(3, 1) = std::numeric_limits<double>::infinity();
+  const SymmetricEigen eig(a);
+  EXPECT_EQ(eig.status(), Status::non_finite);
+  EXPECT_TRUE(std::isnan(eig.lambda_min()));
+  EXPECT_TRUE(std::isnan(eig.lambda_max()));
+  EXPECT_EQ(eig.eigenvectors().rows(), 4);
+  EXPECT_FALSE(eig.eigenvectors().allFinite());
+}
+
+TEST(SymmetricEigen, ReadsOnlyTheLowerTriangle) {
+  Vector eigenvalues(4);
+  eigenvalues << -1, 0.5, 2, 3;
+  Matrix a = with_eigenvalues(eigenvalues, 5);
+  a.triangularView<Eigen::StrictlyUpper>().setConstant(1e6);
+  const SymmetricEigen eig(a);
+  ASSERT_TRUE(eig.ok()) << eig.message();
+  EXPECT_LE((eig.eigenvalues() - eigenvalues).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 TEST(SymmetricEigen, MisuseThrows) {

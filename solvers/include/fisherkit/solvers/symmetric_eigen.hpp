@@ -1,5 +1,5 @@
 #pragma once
-// Symmetric eigendecomposition A = V Λ Vᵀ (Eigen's SelfAdjointEigenSolver) as ground truth:
+// Symmetric eigendecomposition A = V Λ Vᵀ (LAPACK's divide and conquer, dsyevd) as ground truth:
 // λmin, λmax, the condition number of A + d I, and the minimum-length (pseudoinverse) solution
 // x = Σ_{|λ_i + d| > cutoff} v_i (v_iᵀ b) / (λ_i + d) for any damping d from one decomposition.
 //
@@ -7,10 +7,9 @@
 // rcond = n · eps by default (numpy.linalg.matrix_rank's rule); the golden data decided rank with
 // 1e-10, far from both the rounding level and the smallest genuine eigenvalues of its cases.
 
+#include "fisherkit/solvers/blas.hpp"
 #include "fisherkit/solvers/detail/exact_checks.hpp"
 #include "fisherkit/solvers/solve_result.hpp"
-
-#include <Eigen/Eigenvalues>
 
 #include <cmath>
 #include <limits>
@@ -29,7 +28,8 @@ struct SymmetricEigenOptions {
 class SymmetricEigen {
  public:
   /// Decomposes A (lower triangle read). A non-finite A gives status() == non_finite and every
-  /// solve reports it. Throws std::invalid_argument for a non-square A or bad options.
+  /// solve reports it (the eigenvalues and eigenvectors are then NaN, as after a breakdown).
+  /// Throws std::invalid_argument for a non-square A or bad options.
   explicit SymmetricEigen(const Matrix& a, SymmetricEigenOptions options = {})
       : n_(a.rows()), options_(options) {
     detail::require_square(a, "symmetric_eigen");
@@ -42,12 +42,18 @@ class SymmetricEigen {
     if (!a.allFinite()) {
       status_ = Status::non_finite;
       message_ = "symmetric_eigen: the matrix A has a non-finite entry";
-      return;
+    } else {
+      vectors_ = a;
+      if (lapack::syevd_lower(vectors_, values_) != 0) {
+        status_ = Status::breakdown;
+        message_ = "symmetric_eigen: the eigenvalue iteration did not converge";
+      }
     }
-    solver_.compute(a, Eigen::ComputeEigenvectors);
-    if (solver_.info() != Eigen::Success) {
-      status_ = Status::breakdown;
-      message_ = "symmetric_eigen: the eigenvalue iteration did not converge";
+    if (!ok()) {
+      // Never half a decomposition that λmin or λmax could read as numbers.
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      values_ = Vector::Constant(n_, nan);
+      vectors_ = Matrix::Constant(n_, n_, nan);
     }
   }
 
@@ -57,8 +63,8 @@ class SymmetricEigen {
   const std::string& message() const { return message_; }
 
   /// Eigenvalues of A in ascending order, and the matching orthonormal eigenvectors.
-  const Vector& eigenvalues() const { return solver_.eigenvalues(); }
-  const Matrix& eigenvectors() const { return solver_.eigenvectors(); }
+  const Vector& eigenvalues() const { return values_; }
+  const Matrix& eigenvectors() const { return vectors_; }
   double lambda_min() const { return n_ > 0 ? eigenvalues()[0] : 0.0; }
   double lambda_max() const { return n_ > 0 ? eigenvalues()[n_ - 1] : 0.0; }
 
@@ -141,7 +147,8 @@ class SymmetricEigen {
 
   Eigen::Index n_;
   SymmetricEigenOptions options_;
-  Eigen::SelfAdjointEigenSolver<Matrix> solver_;
+  Vector values_;
+  Matrix vectors_;
   Status status_ = Status::solved_rtol;
   std::string message_ = "symmetric_eigen: decomposed";
 };
