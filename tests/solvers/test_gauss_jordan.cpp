@@ -27,9 +27,29 @@ TEST_P(GaussJordanInverse, MatchesTheLuInverseOfAGeneralMatrix) {
   EXPECT_LE((r.inverse * a - Matrix::Identity(n, n)).norm(), 1e-10 * n);
 }
 
-// Sizes around the panel width exercise partial panels and several panels.
+// Sizes around the leaf and panel widths (8 and 128) exercise partial leaves, partial panels and
+// several panels.
 INSTANTIATE_TEST_SUITE_P(Sizes, GaussJordanInverse,
-                         ::testing::Values(1, 2, 7, 63, 64, 65, 130, 200));
+                         ::testing::Values(1, 2, 7, 8, 9, 63, 64, 65, 127, 128, 129, 200, 257));
+
+// The blocking reorders the arithmetic, never the result: every panel and leaf width, down to
+// one column (a dgemm per step), gives the same inverse to rounding, row interchanges included.
+TEST(GaussJordan, EveryBlockingGivesTheSameInverse) {
+  const Eigen::Index n = 75;
+  Matrix a = random_matrix(n, n, 21);  // a general matrix: partial pivoting swaps rows throughout
+  const Matrix reference = a.partialPivLu().inverse();
+  struct Blocking {
+    Eigen::Index panel, leaf;
+  };
+  for (const Blocking b : {Blocking{1, 1}, Blocking{5, 2}, Blocking{16, 16}, Blocking{32, 3},
+                           Blocking{75, 8}, Blocking{200, 8}}) {
+    SCOPED_TRACE(std::to_string(b.panel) + " / " + std::to_string(b.leaf));
+    Matrix m = a;
+    detail::GaussJordanElimination e(m, 1e-300, b.panel, b.leaf);
+    ASSERT_TRUE(e.run());
+    EXPECT_LE((m - reference).norm(), 1e-11 * reference.norm());
+  }
+}
 
 TEST(GaussJordan, PivotsWhereAZeroDiagonalWouldStopNaiveElimination) {
   Matrix a(3, 3);

@@ -1,5 +1,5 @@
-// The paper's "true inverse": Gauss-Jordan inversion of the explicit A + d I, then x = (A + dI)⁻¹
-// b.
+// The paper's "true inverse": Gauss-Jordan inversion of the explicit A + d I (blocked on dgemm),
+// then x = (A + dI)⁻¹ b.
 #include "exact_method.hpp"
 #include "fisherkit/solvers/gauss_jordan.hpp"
 
@@ -13,10 +13,12 @@ extern const MethodInfo gauss_jordan_method{
     /*singular_ok=*/false,
     /*needs_positive_damping=*/false,
     [](const MethodSettings&) {
-      return detail::make_exact(gauss_jordan_method,
-                                [](SystemSource& s, ConstVectorRef b, double d) {
-                                  return gauss_jordan_solve(s.matrix(), b, d);
-                                });
+      // The inverse's storage is kept across solves (see gauss_jordan_inverse).
+      return detail::make_exact(
+          gauss_jordan_method,
+          [inverse = InverseResult()](SystemSource& s, ConstVectorRef b, double d) mutable {
+            return gauss_jordan_solve(s.matrix(), b, d, inverse);
+          });
     }};
 
 }  // namespace fisherkit::solvers
