@@ -6,15 +6,20 @@
 namespace fisherkit::solvers {
 
 // Each method's entry lives in its own file under methods/.
-extern const MethodInfo minres_qlp_method, cg_method, gauss_jordan_method, cholesky_method,
-    cholmod_method, woodbury_method, eigen_method;
+extern const MethodInfo minres_qlp_method, cg_method, gauss_jordan_method, lapack_inverse_method,
+    cholesky_method, cholmod_method, woodbury_method, eigen_method;
 
 namespace {
 // The registry: one line per method, in the order tables and reports list them.
-const std::array<const MethodInfo*, 7> kMethods = {
-    &minres_qlp_method,  //
-    &cg_method,          //
-    &gauss_jordan_method, &cholesky_method, &cholmod_method, &woodbury_method, &eigen_method,
+const std::array<const MethodInfo*, 8> kMethods = {
+    &minres_qlp_method,      //
+    &cg_method,              //
+    &gauss_jordan_method,    //
+    &lapack_inverse_method,  //
+    &cholesky_method,        //
+    &cholmod_method,         //
+    &woodbury_method,        //
+    &eigen_method,           //
 };
 }  // namespace
 

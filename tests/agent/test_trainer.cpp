@@ -182,8 +182,8 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
   int checked = 0;
   t.set_update_observer([&](const UpdateView& v) {
     if (v.update % 20 != 0) return;
-    for (const char* method :
-         {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "woodbury"}) {
+    for (const char* method : {"minres-qlp", "cg", "cholesky", "gauss-jordan", "lapack-inverse",
+                               "cholmod", "woodbury"}) {
       NaturalGradientSolver s({method, 1e-10, 500});
       fisherkit::solvers::SolveResult r;
       s.solve(v.fisher, v.grad, v.damping, r);
@@ -202,8 +202,8 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
 // reuses across updates (workspaces, CHOLMOD's symbolic analysis) never carries one update's system
 // into the next.
 TEST(NaturalGradientSolver, ASolverKeptAcrossUpdatesSolvesEachUpdatesSystem) {
-  const std::vector<std::string> methods = {"minres-qlp",   "cg",      "cholesky",
-                                            "gauss-jordan", "cholmod", "woodbury"};
+  const std::vector<std::string> methods = {"minres-qlp",     "cg",      "cholesky", "gauss-jordan",
+                                            "lapack-inverse", "cholmod", "woodbury"};
   std::vector<NaturalGradientSolver> kept;
   for (const auto& m : methods) kept.emplace_back(NaturalGradientSolverOptions{m, 1e-10, 500});
   Trainer t(small("ngdqn-minresqlp"));

@@ -132,7 +132,7 @@ TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
   ASSERT_EQ(live_status, 0);
   const Csv pu = read_csv(live() / "per_update.csv");
   const Csv eig = read_csv(live() / "eigen.csv");
-  const std::vector<std::string> methods{"minres-qlp", "cg",      "gauss-jordan",
+  const std::vector<std::string> methods{"minres-qlp", "cg",      "gauss-jordan", "lapack-inverse",
                                          "cholesky",   "cholmod", "woodbury"};
   ASSERT_GE(eig.rows.size(), 5u);
   ASSERT_EQ(pu.rows.size(), methods.size() * eig.rows.size());
@@ -151,7 +151,8 @@ TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
 TEST_F(BenchInversion, ExactMethodsAgreeWithTheReferenceStep) {
   ASSERT_EQ(live_status, 0);
   const Csv pu = read_csv(live() / "per_update.csv");
-  const std::set<std::string> exact{"gauss-jordan", "cholesky", "cholmod", "woodbury"};
+  const std::set<std::string> exact{"gauss-jordan", "lapack-inverse", "cholesky", "cholmod",
+                                    "woodbury"};
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string method = pu.rows[i][pu.column("method")];
     if (exact.count(method) == 0) continue;
@@ -247,7 +248,8 @@ TEST_F(BenchInversion, TheReadmePythonBlockOpensTheOutputs) {
   const ToolRun py = fisherkit::test_support::run_program("/usr/bin/python3", {"open_outputs.py"},
                                                           dir.path().string());
   ASSERT_EQ(py.exit_code, 0) << py.err;
-  for (const char* method : {"cg", "minres-qlp", "gauss-jordan", "cholesky", "cholmod", "woodbury"})
+  for (const char* method :
+       {"cg", "minres-qlp", "gauss-jordan", "lapack-inverse", "cholesky", "cholmod", "woodbury"})
     EXPECT_NE(py.out.find(method), std::string::npos) << method << " missing from\n" << py.out;
   EXPECT_NE(py.out.find("CartPole-v0"), std::string::npos) << py.out;  // the log's attributes
 }

@@ -24,8 +24,8 @@ using fisherkit::test_support::ToolRun;
 // Debian's libbenchmark-tools.
 const std::string kComparePy = "/usr/share/benchmark/compare.py";
 
-const std::vector<std::string> kMethods = {"minres-qlp", "cg",      "gauss-jordan",
-                                           "cholesky",   "cholmod", "woodbury"};
+const std::vector<std::string> kMethods = {
+    "minres-qlp", "cg", "gauss-jordan", "lapack-inverse", "cholesky", "cholmod", "woodbury"};
 
 class BenchSolvers : public ::testing::Test {
  protected:

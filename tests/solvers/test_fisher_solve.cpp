@@ -43,7 +43,8 @@ class FisherSolve : public ::testing::Test {
 TEST_F(FisherSolve, SolvesAGoldenSystemWithEverySolverAndWritesARoundTrippingX) {
   const std::string c = "c01_spd_well_n50";
   const Vector xstar = read_matrix_market_vector(golden(c, "x.mtx"));
-  for (const char* solver : {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "eigen"}) {
+  for (const char* solver :
+       {"minres-qlp", "cg", "cholesky", "gauss-jordan", "lapack-inverse", "cholmod", "eigen"}) {
     SCOPED_TRACE(solver);
     const auto r =
         run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") + " --solver " +
@@ -115,7 +116,7 @@ TEST_F(FisherSolve, MinresQlpLimitsAreOptionsRecordedInTheSummary) {
 
 TEST_F(FisherSolve, ASingularMatrixGivesExitOneAndNoX) {
   const std::string c = "c03_fisher_singular_consistent";
-  for (const char* solver : {"cholesky", "gauss-jordan", "cholmod"}) {
+  for (const char* solver : {"cholesky", "gauss-jordan", "lapack-inverse", "cholmod"}) {
     SCOPED_TRACE(solver);
     const auto r =
         run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") + " --solver " +
@@ -156,7 +157,8 @@ TEST_F(FisherSolve, AWarmStartWithTheExactSolutionNeedsNoIterations) {
 
 TEST_F(FisherSolve, NanInTheMatrixIsBadInputWithExitTwo) {
   const std::string c = "c10a_nan_in_A";
-  for (const char* solver : {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "eigen"}) {
+  for (const char* solver :
+       {"minres-qlp", "cg", "cholesky", "gauss-jordan", "lapack-inverse", "cholmod", "eigen"}) {
     SCOPED_TRACE(solver);
     const auto r = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
                        " --solver " + solver + " --out " + path("x.mtx"));

@@ -8,6 +8,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 namespace fisherkit::solvers {
 namespace {
@@ -33,6 +34,10 @@ TEST(MethodRegistry, ListsEveryMethodOnceWithWhatItNeeds) {
   // The names bench_inversion, per_update.csv and config.json have always used.
   for (const char* n : {"minres-qlp", "cg", "gauss-jordan", "cholesky", "cholmod", "woodbury"})
     EXPECT_TRUE(names.count(n)) << n;
+  // And the methods added since, in the order tables list them.
+  EXPECT_EQ(method_names(),
+            (std::vector<std::string>{"minres-qlp", "cg", "gauss-jordan", "lapack-inverse",
+                                      "cholesky", "cholmod", "woodbury", "eigen"}));
   EXPECT_EQ(method_names().size(), methods().size());
 }
 

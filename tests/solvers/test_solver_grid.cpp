@@ -8,6 +8,7 @@
 #include "fisherkit/solvers/dense_cholesky.hpp"
 #include "fisherkit/solvers/gauss_jordan.hpp"
 #include "fisherkit/solvers/lanczos.hpp"
+#include "fisherkit/solvers/lapack_inverse.hpp"
 #include "fisherkit/solvers/matrix_market.hpp"
 #include "fisherkit/solvers/minres_qlp.hpp"
 #include "fisherkit/solvers/power_iteration.hpp"
@@ -61,9 +62,10 @@ std::optional<double> number(const std::string& text, const std::string& key) {
 
 // ---- the solvers, run the same way on a matrix ---------------------------------------------
 
-enum class Solver { minres_qlp, cg, dense_cholesky, gauss_jordan, cholmod, eigen };
-const Solver kAllSolvers[] = {Solver::minres_qlp,   Solver::cg,      Solver::dense_cholesky,
-                              Solver::gauss_jordan, Solver::cholmod, Solver::eigen};
+enum class Solver { minres_qlp, cg, dense_cholesky, gauss_jordan, lapack_inverse, cholmod, eigen };
+const Solver kAllSolvers[] = {
+    Solver::minres_qlp,     Solver::cg,      Solver::dense_cholesky, Solver::gauss_jordan,
+    Solver::lapack_inverse, Solver::cholmod, Solver::eigen};
 
 std::string name(Solver s) {
   switch (s) {
@@ -71,6 +73,7 @@ std::string name(Solver s) {
     case Solver::cg: return "Cg";
     case Solver::dense_cholesky: return "DenseCholesky";
     case Solver::gauss_jordan: return "GaussJordan";
+    case Solver::lapack_inverse: return "LapackInverse";
     case Solver::cholmod: return "Cholmod";
     case Solver::eigen: return "Eigen";
   }
@@ -100,6 +103,7 @@ SolveResult run(Solver s, const Matrix& a, const Vector& b, double damping, doub
     }
     case Solver::dense_cholesky: return dense_cholesky(a, b, damping);
     case Solver::gauss_jordan: return gauss_jordan_solve(a, b, damping);
+    case Solver::lapack_inverse: return lapack_inverse_solve(a, b, damping);
     case Solver::cholmod: return CholmodCholesky::from_symmetric(a).solve(b, damping);
     case Solver::eigen: return eigen_solve(a, b, damping);
   }
@@ -112,7 +116,7 @@ enum class Outcome { solves, fails_not_positive_definite, fails_singular, zero, 
 
 struct GoldenCase {
   std::string id;
-  Outcome direct;  // dense Cholesky and CHOLMOD; Gauss-Jordan maps not-PD to singular
+  Outcome direct;  // dense Cholesky and CHOLMOD; the inverses map not-PD to singular
   Outcome others;  // MINRES-QLP, CG and the eigendecomposition
 };
 
@@ -143,7 +147,8 @@ TEST_P(GoldenGrid, GivesTheManifestsOutcome) {
 
   const auto r = run(solver, a, b, 0.0, rtol, maxit);
   Outcome expected = krylov(solver) || solver == Solver::eigen ? c.others : c.direct;
-  if (solver == Solver::gauss_jordan && expected == Outcome::fails_not_positive_definite) {
+  const bool inverse = solver == Solver::gauss_jordan || solver == Solver::lapack_inverse;
+  if (inverse && expected == Outcome::fails_not_positive_definite) {
     expected = Outcome::fails_singular;
   }
   switch (expected) {
@@ -241,6 +246,7 @@ TEST_P(FisherGrid, AllExactMethodsAgreeToOneInTenBillion) {
   auto cholmod_factor = CholmodCholesky::from_factor(j);
   const std::vector<std::pair<std::string, SolveResult>> results = {
       {"gauss_jordan", gauss_jordan_solve(a, b, c.damping)},
+      {"lapack_inverse", lapack_inverse_solve(a, b, c.damping)},
       {"cholmod_symmetric", CholmodCholesky::from_symmetric(a).solve(b, c.damping)},
       {"cholmod_factor", cholmod_factor.solve(b, c.damping)},
       {"eigen", eigen_solve(a, b, c.damping)},
@@ -299,6 +305,7 @@ TEST(SingularSystems, DirectMethodsReportFailureAndTheEigendecompositionTheMinim
     const Vector b = random_vector(50, seed + 10);
     EXPECT_EQ(dense_cholesky(a, b).status, Status::not_positive_definite);
     EXPECT_EQ(gauss_jordan_solve(a, b).status, Status::singular);
+    EXPECT_EQ(lapack_inverse_solve(a, b).status, Status::singular);
     EXPECT_EQ(CholmodCholesky::from_symmetric(a).solve(b).status, Status::not_positive_definite);
     EXPECT_EQ(CholmodCholesky::from_factor(j, 0.1).solve(b).status, Status::not_positive_definite);
     const auto e = eigen_solve(a, b);
