@@ -62,14 +62,17 @@ class SystemSource {
   }
 };
 
-/// A system given by its explicit symmetric A (kept by reference).
+/// A system given by its explicit symmetric A (kept by reference). Products read its lower
+/// triangle only, as the dense methods do.
 class MatrixSystem final : public SystemSource {
  public:
   explicit MatrixSystem(const Matrix& a) : a_(&a) {}
   MatrixSystem(Matrix&&) = delete;  // the matrix must outlive the view
   Eigen::Index size() const override { return a_->rows(); }
   bool provides(Input i) const override { return i == Input::products || i == Input::matrix; }
-  void apply(ConstVectorRef x, VectorRef y) override { y.noalias() = (*a_) * x; }
+  // dsymv: half the memory traffic of a full GEMV, the product's whole cost (bench_solvers
+  // BM_DenseSymmetricProduct compares it with Eigen's full and selfadjointView products).
+  void apply(ConstVectorRef x, VectorRef y) override { blas::symv_lower(1.0, *a_, x, 0.0, y); }
   const Matrix& matrix() override { return *a_; }
 
  private:
