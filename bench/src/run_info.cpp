@@ -1,5 +1,6 @@
 #include "fisherkit/bench/run_info.hpp"
 
+#include "fisherkit/solvers/blas.hpp"
 #include "fisherkit/solvers/versions.hpp"
 
 #include <H5public.h>
@@ -28,6 +29,7 @@ nlohmann::json library_versions() {
       {"eigen", solvers::eigen_version()},
       {"cholmod", solvers::cholmod_version()},
       {"suitesparse", solvers::suitesparse_version()},
+      {"blas", solvers::blas_version()},
       {"hdf5", std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(release)},
       {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                             std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +

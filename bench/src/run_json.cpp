@@ -2,6 +2,7 @@
 
 #include "fisherkit/bench/run_info.hpp"
 
+#include <fisherkit/solvers/blas.hpp>
 #include <fisherkit/solvers/field_table_json.hpp>
 
 #include <cerrno>
@@ -13,9 +14,9 @@ namespace fisherkit::bench {
 
 namespace {
 // What run_json writes besides the settings.
-constexpr std::string_view kInfoKeys[] = {"tool",         "reference_step",  "timing",
-                                          "updates",      "wall_seconds",    "cpu_model",
-                                          "git_revision", "library_versions"};
+constexpr std::string_view kInfoKeys[] = {"tool",         "reference_step", "timing",
+                                          "updates",      "wall_seconds",   "cpu_model",
+                                          "blas_threads", "git_revision",   "library_versions"};
 }  // namespace
 
 nlohmann::ordered_json run_json(const RunSettings& s, std::optional<std::int64_t> updates,
@@ -32,6 +33,8 @@ nlohmann::ordered_json run_json(const RunSettings& s, std::optional<std::int64_t
   j["wall_seconds"] =
       wall_seconds ? nlohmann::ordered_json(*wall_seconds) : nlohmann::ordered_json();
   j["cpu_model"] = cpu_model();
+  // Timings depend on it; replays read it as a description, not as a setting to repeat.
+  j["blas_threads"] = solvers::blas_threads();
   j["git_revision"] = build_git_revision();
   j["library_versions"] = library_versions();
   return j;

@@ -18,6 +18,7 @@
 #include <fisherkit/bench/run_json.hpp>
 #include <fisherkit/bench/study_files.hpp>
 #include <fisherkit/fisher/fisher_log.hpp>
+#include <fisherkit/solvers/blas.hpp>
 #include <fisherkit/solvers/method_registry.hpp>
 
 #include <CLI/CLI.hpp>
@@ -49,6 +50,7 @@ struct Cli {
   std::string replay;
   int every = 1;
   bool figures = true;
+  std::optional<int> threads;
 };
 
 /// A CLI11 check from a settings table's range, so the option and the setting agree.
@@ -281,6 +283,11 @@ int main(int argc, char** argv) {
   app.add_option("--every", cli.every, "Compare (and log) every K-th update (default 1)")
       ->check(CLI::PositiveNumber);
   app.add_flag("!--no-figures", cli.figures, "Write the tables but skip gnuplot");
+  app.add_option("--threads", cli.threads,
+                 "BLAS threads of the compared and stepping methods (default 1; recorded in "
+                 "run.json): " +
+                     std::string(solvers::BlasSettings::threads_doc))
+      ->check(in_range(solvers::BlasSettings::threads_range));
   for (auto* o : {episodes, env, stepper, damping}) replay->excludes(o);
 
   try {
@@ -291,6 +298,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (cli.threads) solvers::set_blas_threads(*cli.threads);
   const fs::path out(cli.out);
   const auto start = std::chrono::steady_clock::now();
   bench::RunSettings settings;

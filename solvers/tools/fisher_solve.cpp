@@ -8,6 +8,7 @@
 // to stderr. x is written only when a solution was found; existing files are never truncated on
 // failure.
 
+#include "fisherkit/solvers/blas.hpp"
 #include "fisherkit/solvers/matrix_market.hpp"
 #include "fisherkit/solvers/method_registry.hpp"
 #include "fisherkit/solvers/versions.hpp"
@@ -37,7 +38,23 @@ struct Arguments {
   double rtol = 1e-10;
   std::optional<int> maxit;
   std::optional<double> maxxnorm, acondlim, trancond;
+  std::optional<int> threads;
 };
+
+// A CLI11 check from a settings table's range, so the option and the setting agree.
+CLI::Validator in_range(const fs::Interval& range) {
+  return CLI::Validator(
+      [range](std::string& text) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used == text.size() && range.contains(v)) return "";
+        } catch (const std::exception&) {
+        }
+        return "must be a number " + range.describe() + ", not '" + text + "'";
+      },
+      range.describe());
+}
 
 // What each input file gives a method, in the flag a user would add.
 std::string flag_for(fs::Input i) {
@@ -103,6 +120,8 @@ int main(int argc, char** argv) {
                  "minres-qlp: switch from MINRES to QLP steps past this condition estimate")
       ->check(CLI::PositiveNumber);
   app.add_option("--x0", args.x0, "warm start for minres-qlp and cg (Matrix Market n x 1)");
+  app.add_option("--threads", args.threads, std::string(fs::BlasSettings::threads_doc))
+      ->check(in_range(fs::BlasSettings::threads_range));
   app.add_option("--out", args.out, "where to write x (Matrix Market n x 1 array, %.17g)")
       ->required();
   app.add_option("--summary", args.summary, "where to write a JSON summary");
@@ -140,6 +159,8 @@ int main(int argc, char** argv) {
   if (method.needs_positive_damping && !(args.damping > 0)) {
     return bad_input("--solver " + args.solver + " needs --damping > 0");
   }
+
+  if (args.threads) fs::set_blas_threads(*args.threads);
 
   Matrix a, j;
   std::unique_ptr<fs::SystemSource> system;
@@ -225,7 +246,11 @@ int main(int argc, char** argv) {
         {"seconds", result.stats.seconds},
         {"inputs",
          {{"matrix", args.matrix}, {"factor", args.factor}, {"rhs", args.rhs}, {"x0", args.x0}}},
-        {"versions", {{"eigen", fs::eigen_version()}, {"suitesparse", fs::suitesparse_version()}}},
+        {"blas_threads", fs::blas_threads()},
+        {"versions",
+         {{"eigen", fs::eigen_version()},
+          {"suitesparse", fs::suitesparse_version()},
+          {"blas", fs::blas_version()}}},
     };
     if (!method.exact) {
       summary["rtol"] = args.rtol;

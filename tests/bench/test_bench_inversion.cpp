@@ -126,6 +126,9 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
   EXPECT_EQ(run["seed"], 3);
   EXPECT_GT(run["wall_seconds"].get<double>(), 0);
   EXPECT_TRUE(run["library_versions"].contains("eigen"));
+  // What the timings ran on: one BLAS thread unless --threads (or OPENBLAS_NUM_THREADS) said so.
+  EXPECT_NE(run["library_versions"]["blas"].get<std::string>().find("OpenBLAS"), std::string::npos);
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) EXPECT_EQ(run["blas_threads"], 1);
 }
 
 TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
@@ -301,8 +304,9 @@ INSTANTIATE_TEST_SUITE_P(Cli, BadOptions,
                          ::testing::Values("--episodes 0", "--episodes many", "--damping -1",
                                            "--damping 0", "--solver-rtol 2", "--solver-rtol 0",
                                            "--maxit 0", "--every 0", "--stepper newton",
-                                           "--env Pong-v0", "--replay /no/such/file.h5",
-                                           "--replay JUNK", "--replay JUNK --episodes 3",
-                                           "--frobnicate", "extra-argument"));
+                                           "--env Pong-v0", "--threads 0", "--threads x",
+                                           "--replay /no/such/file.h5", "--replay JUNK",
+                                           "--replay JUNK --episodes 3", "--frobnicate",
+                                           "extra-argument"));
 
 }  // namespace

@@ -201,6 +201,8 @@ TEST_F(FisherSolve, BadOptionsAndFilesGiveExitTwoWithAMessage) {
       {"--matrix " + a + " --rhs " + b + " --solver cholesky --x0 " + b + out, "--x0"},
       {"--matrix " + a + " --rhs " + b + " --solver cg --x0 " + path("short.mtx") + out,
        "x0 has size"},
+      {"--matrix " + a + " --rhs " + b + " --solver cholesky --threads 0" + out, "--threads"},
+      {"--matrix " + a + " --rhs " + b + " --solver cholesky --threads two" + out, "--threads"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.arguments);
@@ -209,6 +211,36 @@ TEST_F(FisherSolve, BadOptionsAndFilesGiveExitTwoWithAMessage) {
     EXPECT_THAT(r.err, HasSubstr(c.message));
     EXPECT_FALSE(fs::exists(path("x.mtx")));
   }
+}
+
+// One BLAS thread by default: the dense methods give the same bits run to run (x is written with
+// %.17g, so equal files are equal doubles), and the summary says how many threads ran.
+TEST_F(FisherSolve, DenseSolvesAreTheSameRunToRunAndRecordTheirBlasThreads) {
+  const std::string c = "c06_neumann_laplacian_n500";
+  for (const char* solver : {"cholesky", "lapack-inverse", "eigen"}) {
+    SCOPED_TRACE(solver);
+    std::string first;
+    for (int run_index = 0; run_index < 2; ++run_index) {
+      const auto r =
+          run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") + " --solver " +
+              solver + " --damping 1e-3 --out " + path("x.mtx") + " --summary " + path("s.json"));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      if (run_index == 0)
+        first = read_file(path("x.mtx"));
+      else
+        EXPECT_EQ(read_file(path("x.mtx")), first);
+    }
+    const std::string summary = read_file(path("s.json"));
+    if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr)
+      EXPECT_THAT(summary, HasSubstr("\"blas_threads\": 1"));
+    EXPECT_THAT(summary, HasSubstr("OpenBLAS"));
+  }
+  // --threads sets it (and the answer stays a solution).
+  const auto two = run("--matrix " + golden(c, "A.mtx") + " --rhs " + golden(c, "b.mtx") +
+                       " --solver cholesky --damping 1e-3 --threads 2 --out " + path("x.mtx") +
+                       " --summary " + path("s.json"));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_THAT(read_file(path("s.json")), HasSubstr("\"blas_threads\": 2"));
 }
 
 TEST_F(FisherSolve, HelpExitsZero) {
