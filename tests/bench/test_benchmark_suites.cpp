@@ -82,8 +82,9 @@ TEST(BenchmarkSuites, BenchSolversCoversEverySolverAndEstimatorAtThePapersSizes)
   std::set<std::string> families;
   for (const auto& n : names) families.insert(n.substr(0, n.find('/')));
   for (const char* family :
-       {"BM_MinresQlpSolve", "BM_CgSolve", "BM_GaussJordan", "BM_DenseCholesky", "BM_CholmodFactor",
-        "BM_WoodburySolve", "BM_WoodburyWithGram", "BM_SymmetricEigen", "BM_PowerIteration",
+       {"BM_MinresQlpSolve", "BM_CgSolve", "BM_GaussJordan", "BM_LapackInverse", "BM_DenseCholesky",
+        "BM_CholmodFactor", "BM_WoodburySolve", "BM_WoodburyWithGram", "BM_SymmetricEigen",
+        "BM_Dgemm", "BM_FisherFromJacobian", "BM_DenseSymmetricProduct", "BM_PowerIteration",
         "BM_Lanczos", "BM_RayleighAscent", "BM_MinresQlpPerIteration", "BM_CgPerIteration",
         "BM_EigenMinresPerIteration", "BM_EigenCgPerIteration"})
     EXPECT_EQ(families.count(family), 1u) << family;
@@ -93,6 +94,50 @@ TEST(BenchmarkSuites, BenchSolversCoversEverySolverAndEstimatorAtThePapersSizes)
       krylov_at_p |= n.rfind("BM_MinresQlpSolve/", 0) == 0 && n.find(p) != std::string::npos;
     EXPECT_TRUE(krylov_at_p) << "no MINRES-QLP benchmark at " << p;
   }
+}
+
+// The dense methods report their GFlop/s and its fraction of dgemm's rate at the same size,
+// measured in the same run on the same BLAS threads (one unless --threads says otherwise).
+TEST(BenchmarkSuites, BenchSolversDenseMethodsReportTheirRateAgainstDgemm) {
+  const ScratchFolder dir("bench");
+  const auto json = dir / "dense.json";
+  const ToolRun r =
+      run_tool("bench_solvers",
+               {"--threads", "2",
+                "--benchmark_filter=BM_(Dgemm/p:450|DenseCholesky/p:450/neglog10_d:2|LapackInverse/"
+                "p:450/neglog10_d:2|FisherFromJacobian/p:450)$",
+                "--benchmark_min_time=0.01", "--benchmark_out=" + json.string(),
+                "--benchmark_out_format=json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(json);
+  const auto report = nlohmann::json::parse(in);
+  EXPECT_NE(report["context"]["blas"].get<std::string>().find("OpenBLAS"), std::string::npos);
+  EXPECT_EQ(report["context"]["blas_threads"], "2");
+  std::set<std::string> seen;
+  for (const auto& b : report["benchmarks"]) {
+    const std::string name = b["name"];
+    seen.insert(name.substr(0, name.find('/')));
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(b.contains("GFlops"));
+    ASSERT_TRUE(b.contains("of_dgemm"));
+    EXPECT_GT(b["GFlops"].get<double>(), 0.0);
+    EXPECT_GT(b["of_dgemm"].get<double>(), 0.0);
+    EXPECT_EQ(b["blas_threads"].get<double>(), 2.0);
+    // BM_Dgemm sets the reference the later ones are measured against: its own fraction is 1.
+    if (name.rfind("BM_Dgemm/", 0) == 0) EXPECT_DOUBLE_EQ(b["of_dgemm"].get<double>(), 1.0);
+  }
+  EXPECT_EQ(seen, (std::set<std::string>{"BM_Dgemm", "BM_DenseCholesky", "BM_LapackInverse",
+                                         "BM_FisherFromJacobian"}));
+}
+
+TEST(BenchmarkSuites, BenchSolversRefusesABadThreadCount) {
+  for (const char* bad : {"0", "-1", "two", "1.5"}) {
+    const ToolRun r = run_tool("bench_solvers", {"--threads", bad, "--benchmark_list_tests"});
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+  }
+  const ToolRun missing = run_tool("bench_solvers", {"--threads"});
+  EXPECT_EQ(missing.exit_code, 2);
 }
 
 }  // namespace
