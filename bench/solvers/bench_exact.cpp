@@ -301,10 +301,13 @@ void BM_WoodburyWithGram(benchmark::State& state) {
 }
 
 // The explicit Fisher matrix (1/m) JᵀJ from J (dsyrk: p² m flops for the lower triangle, then
-// mirrored): what the dense methods' sources build before they factorise.
+// mirrored): what the dense methods' sources build before they factorise. One untimed call
+// first, so that F's memory is faulted in (0.6 s of fresh pages at p = 4803 on this machine,
+// more than the product).
 void BM_FisherFromJacobian(benchmark::State& state) {
   const Problem& pr = problem(state.range(0), false);
   Matrix f;
+  fs::scaled_jtj(pr.data.J, 1.0, f);
   CallTimer timer;
   for (auto _ : state) {
     timer.time([&] { fs::scaled_jtj(pr.data.J, 1.0 / static_cast<double>(pr.data.rows()), f); });

@@ -284,8 +284,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("!--no-figures", cli.figures, "Write the tables but skip gnuplot");
   app.add_option("--threads", cli.threads,
-                 "BLAS threads of the compared and stepping methods (default 1; recorded in "
-                 "run.json): " +
+                 "For every method, live and compared (recorded in run.json): " +
                      std::string(solvers::BlasSettings::threads_doc))
       ->check(in_range(solvers::BlasSettings::threads_range));
   for (auto* o : {episodes, env, stepper, damping}) replay->excludes(o);

@@ -128,7 +128,9 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
   EXPECT_TRUE(run["library_versions"].contains("eigen"));
   // What the timings ran on: one BLAS thread unless --threads (or OPENBLAS_NUM_THREADS) said so.
   EXPECT_NE(run["library_versions"]["blas"].get<std::string>().find("OpenBLAS"), std::string::npos);
-  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) EXPECT_EQ(run["blas_threads"], 1);
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) {
+    EXPECT_EQ(run["blas_threads"], 1);
+  }
 }
 
 TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {

@@ -231,8 +231,9 @@ TEST_F(FisherSolve, DenseSolvesAreTheSameRunToRunAndRecordTheirBlasThreads) {
         EXPECT_EQ(read_file(path("x.mtx")), first);
     }
     const std::string summary = read_file(path("s.json"));
-    if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr)
+    if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) {
       EXPECT_THAT(summary, HasSubstr("\"blas_threads\": 1"));
+    }
     EXPECT_THAT(summary, HasSubstr("OpenBLAS"));
   }
   // --threads sets it (and the answer stays a solution).
