@@ -131,13 +131,18 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
   EXPECT_FALSE(run["build"]["isa"].get<std::string>().empty()) << run["build"];
   EXPECT_TRUE(run["build"]["features"].is_string());
   EXPECT_NE(run["build"]["tanh"].get<std::string>().find("Sleef_tanh"), std::string::npos);
+  // What the timings ran on: one BLAS thread unless --threads (or OPENBLAS_NUM_THREADS) said so.
+  EXPECT_NE(run["library_versions"]["blas"].get<std::string>().find("OpenBLAS"), std::string::npos);
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) {
+    EXPECT_EQ(run["blas_threads"], 1);
+  }
 }
 
 TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
   ASSERT_EQ(live_status, 0);
   const Csv pu = read_csv(live() / "per_update.csv");
   const Csv eig = read_csv(live() / "eigen.csv");
-  const std::vector<std::string> methods{"minres-qlp", "cg",      "gauss-jordan",
+  const std::vector<std::string> methods{"minres-qlp", "cg",      "gauss-jordan", "lapack-inverse",
                                          "cholesky",   "cholmod", "woodbury"};
   ASSERT_GE(eig.rows.size(), 5u);
   ASSERT_EQ(pu.rows.size(), methods.size() * eig.rows.size());
@@ -156,7 +161,8 @@ TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
 TEST_F(BenchInversion, ExactMethodsAgreeWithTheReferenceStep) {
   ASSERT_EQ(live_status, 0);
   const Csv pu = read_csv(live() / "per_update.csv");
-  const std::set<std::string> exact{"gauss-jordan", "cholesky", "cholmod", "woodbury"};
+  const std::set<std::string> exact{"gauss-jordan", "lapack-inverse", "cholesky", "cholmod",
+                                    "woodbury"};
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string method = pu.rows[i][pu.column("method")];
     if (exact.count(method) == 0) continue;
@@ -252,7 +258,8 @@ TEST_F(BenchInversion, TheReadmePythonBlockOpensTheOutputs) {
   const ToolRun py = fisherkit::test_support::run_program("/usr/bin/python3", {"open_outputs.py"},
                                                           dir.path().string());
   ASSERT_EQ(py.exit_code, 0) << py.err;
-  for (const char* method : {"cg", "minres-qlp", "gauss-jordan", "cholesky", "cholmod", "woodbury"})
+  for (const char* method :
+       {"cg", "minres-qlp", "gauss-jordan", "lapack-inverse", "cholesky", "cholmod", "woodbury"})
     EXPECT_NE(py.out.find(method), std::string::npos) << method << " missing from\n" << py.out;
   EXPECT_NE(py.out.find("CartPole-v0"), std::string::npos) << py.out;  // the log's attributes
 }
@@ -304,8 +311,9 @@ INSTANTIATE_TEST_SUITE_P(Cli, BadOptions,
                          ::testing::Values("--episodes 0", "--episodes many", "--damping -1",
                                            "--damping 0", "--solver-rtol 2", "--solver-rtol 0",
                                            "--maxit 0", "--every 0", "--stepper newton",
-                                           "--env Pong-v0", "--replay /no/such/file.h5",
-                                           "--replay JUNK", "--replay JUNK --episodes 3",
-                                           "--frobnicate", "extra-argument"));
+                                           "--env Pong-v0", "--threads 0", "--threads x",
+                                           "--replay /no/such/file.h5", "--replay JUNK",
+                                           "--replay JUNK --episodes 3", "--frobnicate",
+                                           "extra-argument"));
 
 }  // namespace
