@@ -6,7 +6,7 @@ namespace fisherkit::solvers {
 
 // Each method's entry lives in its own file under methods/.
 extern const MethodInfo minres_qlp_method, cg_method, minres_qlp_jacobi_method, cg_jacobi_method,
-    kfac_method, gauss_jordan_method, cholesky_method, cholmod_method, woodbury_method,
+    kfac_method, gauss_jordan_method, lapack_inverse_method, cholesky_method, cholmod_method, woodbury_method,
     eigen_method;
 
 namespace {
@@ -19,6 +19,7 @@ const MethodInfo* const kMethods[] = {
     &cg_jacobi_method,          //
     &kfac_method,               //
     &gauss_jordan_method,
+    &lapack_inverse_method,
     &cholesky_method,
     &cholmod_method,
     &woodbury_method,

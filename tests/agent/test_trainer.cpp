@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 using namespace fisherkit::agent;
 using ::testing::HasSubstr;
@@ -59,7 +60,7 @@ TEST(TdTargets, TerminalTransitionsNeverBootstrap) {
   b.states = Eigen::MatrixXd::Random(3, 2);
   b.next_states = Eigen::MatrixXd::Random(3, 2);
   b.actions = Eigen::VectorXi::Zero(3);
-  b.rewards = Eigen::Vector3d(1.0, -2.0, 0.5);
+  b.rewards = (Eigen::VectorXd(3) << 1.0, -2.0, 0.5).finished();
   b.terminal = {0, 1, 0};
   fisherkit::fisher::MlpWorkspace ws;
   Eigen::VectorXd y(3);
@@ -69,6 +70,19 @@ TEST(TdTargets, TerminalTransitionsNeverBootstrap) {
   EXPECT_DOUBLE_EQ(y[1], -2.0);
   EXPECT_DOUBLE_EQ(y[2], 0.5 + 0.9 * qn.row(2).maxCoeff());
 }
+
+// td_targets leaves ws pointing at batch.next_states (Mlp::forward keeps a pointer to its
+// states): a temporary batch would dangle, so it does not compile.
+template <class B>
+concept TdTargetsTakes = requires(const fisherkit::fisher::Mlp& net, const Eigen::VectorXd& theta,
+                                  B&& batch, fisherkit::fisher::MlpWorkspace& ws,
+                                  Eigen::VectorXd& targets) {
+  td_targets(net, theta, std::forward<B>(batch), 0.9, ws, targets);
+};
+static_assert(TdTargetsTakes<const Batch&>);
+static_assert(TdTargetsTakes<Batch&>);
+static_assert(!TdTargetsTakes<Batch>);
+static_assert(!TdTargetsTakes<Batch&&>);
 
 TEST(TdTargets, TimeLimitEndsAreTerminalUnlessBootstrappingIsAsked) {
   EXPECT_TRUE(is_terminal(true, false, false));
@@ -183,7 +197,7 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
   t.set_update_observer([&](const UpdateView& v) {
     if (v.update % 20 != 0) return;
     for (const char* method : {"minres-qlp", "cg", "minres-qlp-jacobi", "cg-jacobi", "cholesky",
-                               "gauss-jordan", "cholmod", "woodbury"}) {
+                               "gauss-jordan", "lapack-inverse", "cholmod", "woodbury"}) {
       NaturalGradientSolver s({method, 1e-10, 500});
       fisherkit::solvers::SolveResult r;
       s.solve(v.fisher, v.grad, v.damping, r);
@@ -203,7 +217,7 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
 // into the next.
 TEST(NaturalGradientSolver, ASolverKeptAcrossUpdatesSolvesEachUpdatesSystem) {
   const std::vector<std::string> methods = {"minres-qlp", "cg",       "minres-qlp-jacobi",
-                                            "cg-jacobi",  "cholesky", "gauss-jordan",
+                                            "cg-jacobi",  "cholesky", "gauss-jordan", "lapack-inverse",
                                             "cholmod",    "woodbury"};
   std::vector<NaturalGradientSolver> kept;
   for (const auto& m : methods) kept.emplace_back(NaturalGradientSolverOptions{m, 1e-10, 500});

@@ -128,6 +128,16 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
   EXPECT_EQ(run["seed"], 3);
   EXPECT_GT(run["wall_seconds"].get<double>(), 0);
   EXPECT_TRUE(run["library_versions"].contains("eigen"));
+  ASSERT_TRUE(run.contains("build"));
+  EXPECT_TRUE(run["build"]["native"].is_boolean());
+  EXPECT_FALSE(run["build"]["isa"].get<std::string>().empty()) << run["build"];
+  EXPECT_TRUE(run["build"]["features"].is_string());
+  EXPECT_NE(run["build"]["tanh"].get<std::string>().find("Sleef_tanh"), std::string::npos);
+  // What the timings ran on: one BLAS thread unless --threads (or OPENBLAS_NUM_THREADS) said so.
+  EXPECT_NE(run["library_versions"]["blas"].get<std::string>().find("OpenBLAS"), std::string::npos);
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) {
+    EXPECT_EQ(run["blas_threads"], 1);
+  }
 }
 
 TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
@@ -139,7 +149,7 @@ TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
   for (fisherkit::bench::Method m : fisherkit::bench::study_methods())
     methods.emplace_back(m->name);
   for (const char* m : {"minres-qlp", "cg", "minres-qlp-jacobi", "cg-jacobi", "kfac",
-                        "gauss-jordan", "cholesky", "cholmod", "woodbury"})
+                        "gauss-jordan", "lapack-inverse", "cholesky", "cholmod", "woodbury"})
     EXPECT_NE(std::find(methods.begin(), methods.end(), m), methods.end()) << m;
   ASSERT_GE(eig.rows.size(), 5u);
   ASSERT_EQ(pu.rows.size(), methods.size() * eig.rows.size());
@@ -158,7 +168,8 @@ TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
 TEST_F(BenchInversion, ExactMethodsAgreeWithTheReferenceStep) {
   ASSERT_EQ(live_status, 0);
   const Csv pu = read_csv(live() / "per_update.csv");
-  const std::set<std::string> exact{"gauss-jordan", "cholesky", "cholmod", "woodbury"};
+  const std::set<std::string> exact{"gauss-jordan", "lapack-inverse", "cholesky", "cholmod",
+                                    "woodbury"};
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string method = pu.rows[i][pu.column("method")];
     if (exact.count(method) == 0) continue;
@@ -256,7 +267,8 @@ TEST_F(BenchInversion, TheReadmePythonBlockOpensTheOutputs) {
   const ToolRun py = fisherkit::test_support::run_program("/usr/bin/python3", {"open_outputs.py"},
                                                           dir.path().string());
   ASSERT_EQ(py.exit_code, 0) << py.err;
-  for (const char* method : {"cg", "minres-qlp", "gauss-jordan", "cholesky", "cholmod", "woodbury"})
+  for (const char* method :
+       {"cg", "minres-qlp", "gauss-jordan", "lapack-inverse", "cholesky", "cholmod", "woodbury"})
     EXPECT_NE(py.out.find(method), std::string::npos) << method << " missing from\n" << py.out;
   EXPECT_NE(py.out.find("CartPole-v0"), std::string::npos) << py.out;  // the log's attributes
 }
@@ -308,8 +320,9 @@ INSTANTIATE_TEST_SUITE_P(Cli, BadOptions,
                          ::testing::Values("--episodes 0", "--episodes many", "--damping -1",
                                            "--damping 0", "--solver-rtol 2", "--solver-rtol 0",
                                            "--maxit 0", "--every 0", "--stepper newton",
-                                           "--env Pong-v0", "--replay /no/such/file.h5",
-                                           "--replay JUNK", "--replay JUNK --episodes 3",
-                                           "--frobnicate", "extra-argument"));
+                                           "--env Pong-v0", "--threads 0", "--threads x",
+                                           "--replay /no/such/file.h5", "--replay JUNK",
+                                           "--replay JUNK --episodes 3", "--frobnicate",
+                                           "extra-argument"));
 
 }  // namespace
