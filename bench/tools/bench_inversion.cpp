@@ -21,6 +21,7 @@
 #include <fisherkit/bench/run_json.hpp>
 #include <fisherkit/bench/study_files.hpp>
 #include <fisherkit/fisher/fisher_log.hpp>
+#include <fisherkit/solvers/blas.hpp>
 #include <fisherkit/solvers/method_registry.hpp>
 
 #include <CLI/CLI.hpp>
@@ -57,6 +58,7 @@ struct Cli {
   std::optional<int> dense_max_params;
   std::optional<double> memory_budget_gib;
   bool figures = true;
+  std::optional<int> threads;
 };
 
 // Each environment's default study. CartPole-v0's is the paper's (100 episodes, every update), and
@@ -380,6 +382,10 @@ int main(int argc, char** argv) {
                  "(default 0: half of physical memory)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("!--no-figures", cli.figures, "Write the tables but skip gnuplot");
+  app.add_option("--threads", cli.threads,
+                 "For every method, live and compared (recorded in run.json): " +
+                     std::string(solvers::BlasSettings::threads_doc))
+      ->check(in_range(solvers::BlasSettings::threads_range));
   for (auto* o : {episodes, env, stepper, damping}) replay->excludes(o);
 
   try {
@@ -390,6 +396,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (cli.threads) solvers::set_blas_threads(*cli.threads);
   const fs::path out(cli.out);
   const auto start = std::chrono::steady_clock::now();
   bench::RunSettings settings;

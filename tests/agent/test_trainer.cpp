@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 using namespace fisherkit::agent;
 using ::testing::HasSubstr;
@@ -59,7 +60,7 @@ TEST(TdTargets, TerminalTransitionsNeverBootstrap) {
   b.states = Eigen::MatrixXd::Random(3, 2);
   b.next_states = Eigen::MatrixXd::Random(3, 2);
   b.actions = Eigen::VectorXi::Zero(3);
-  b.rewards = Eigen::Vector3d(1.0, -2.0, 0.5);
+  b.rewards = (Eigen::VectorXd(3) << 1.0, -2.0, 0.5).finished();
   b.terminal = {0, 1, 0};
   fisherkit::fisher::MlpWorkspace ws;
   Eigen::VectorXd y(3);
@@ -69,6 +70,19 @@ TEST(TdTargets, TerminalTransitionsNeverBootstrap) {
   EXPECT_DOUBLE_EQ(y[1], -2.0);
   EXPECT_DOUBLE_EQ(y[2], 0.5 + 0.9 * qn.row(2).maxCoeff());
 }
+
+// td_targets leaves ws pointing at batch.next_states (Mlp::forward keeps a pointer to its
+// states): a temporary batch would dangle, so it does not compile.
+template <class B>
+concept TdTargetsTakes = requires(const fisherkit::fisher::Mlp& net, const Eigen::VectorXd& theta,
+                                  B&& batch, fisherkit::fisher::MlpWorkspace& ws,
+                                  Eigen::VectorXd& targets) {
+  td_targets(net, theta, std::forward<B>(batch), 0.9, ws, targets);
+};
+static_assert(TdTargetsTakes<const Batch&>);
+static_assert(TdTargetsTakes<Batch&>);
+static_assert(!TdTargetsTakes<Batch>);
+static_assert(!TdTargetsTakes<Batch&&>);
 
 TEST(TdTargets, TimeLimitEndsAreTerminalUnlessBootstrappingIsAsked) {
   EXPECT_TRUE(is_terminal(true, false, false));
@@ -182,8 +196,8 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
   int checked = 0;
   t.set_update_observer([&](const UpdateView& v) {
     if (v.update % 20 != 0) return;
-    for (const char* method :
-         {"minres-qlp", "cg", "cholesky", "gauss-jordan", "cholmod", "woodbury"}) {
+    for (const char* method : {"minres-qlp", "cg", "minres-qlp-jacobi", "cg-jacobi", "cholesky",
+                               "gauss-jordan", "lapack-inverse", "cholmod", "woodbury"}) {
       NaturalGradientSolver s({method, 1e-10, 500});
       fisherkit::solvers::SolveResult r;
       s.solve(v.fisher, v.grad, v.damping, r);
@@ -202,8 +216,9 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
 // reuses across updates (workspaces, CHOLMOD's symbolic analysis) never carries one update's system
 // into the next.
 TEST(NaturalGradientSolver, ASolverKeptAcrossUpdatesSolvesEachUpdatesSystem) {
-  const std::vector<std::string> methods = {"minres-qlp",   "cg",      "cholesky",
-                                            "gauss-jordan", "cholmod", "woodbury"};
+  const std::vector<std::string> methods = {"minres-qlp", "cg",       "minres-qlp-jacobi",
+                                            "cg-jacobi",  "cholesky", "gauss-jordan", "lapack-inverse",
+                                            "cholmod",    "woodbury"};
   std::vector<NaturalGradientSolver> kept;
   for (const auto& m : methods) kept.emplace_back(NaturalGradientSolverOptions{m, 1e-10, 500});
   Trainer t(small("ngdqn-minresqlp"));
@@ -226,6 +241,25 @@ TEST(NaturalGradientSolver, ASolverKeptAcrossUpdatesSolvesEachUpdatesSystem) {
   });
   t.run(5);
   EXPECT_GT(checked, 2);
+}
+
+// K-FAC as the live solver: its model of F comes from the trainer's own forward pass, and every
+// step it takes is finite and a descent direction for the TD loss.
+TEST(NaturalGradientSolver, KfacStepsALiveRunAlongDescentDirections) {
+  Config c = small("ngdqn-minresqlp");
+  c.solver = "kfac";
+  Trainer t(c);
+  int checked = 0;
+  t.set_update_observer([&](const UpdateView& v) {
+    EXPECT_EQ(v.stepper, "kfac");
+    EXPECT_EQ(v.solve.status, fisherkit::solvers::Status::approximate) << v.solve.message;
+    ASSERT_TRUE(v.solve.x.allFinite());
+    EXPECT_GT(v.grad.dot(v.solve.x), 0) << "update " << v.update;
+    EXPECT_EQ(v.solve.stats.iterations, 0);
+    ++checked;
+  });
+  t.run(5);
+  EXPECT_GT(checked, 10);
 }
 
 TEST(NaturalGradientSolver, RejectsUnknownMethodsAndBadOptions) {

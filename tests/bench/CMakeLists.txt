@@ -1,6 +1,6 @@
 # One test executable per file: test_<name>.cpp -> tests/bench_<name>.
 # The tests of the Google Benchmark suites need them built (FISHERKIT_BUILD_BENCHMARKS).
-set(FISHERKIT_SUITE_TESTS test_bench_solvers.cpp test_benchmark_suites.cpp)
+set(FISHERKIT_SUITE_TESTS test_bench_solvers.cpp test_benchmark_suites.cpp test_peers.cpp)
 file(GLOB FISHERKIT_BENCH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${FISHERKIT_BENCH_TESTS})
   get_filename_component(file ${src} NAME)
@@ -18,5 +18,8 @@ add_dependencies(bench_bench_inversion_scale bench_inversion)
 if(TARGET bench_solvers)
   add_dependencies(bench_bench_solvers bench_solvers ngdqn)
   add_dependencies(bench_benchmark_suites bench_solvers bench_fisher bench_envs)
+  add_dependencies(bench_peers bench_solvers bench_fisher)
 endif()
 add_dependencies(bench_refused_inputs_keep_outputs bench_inversion ngdqn analyze)
+# Corrupts checkpoints field by field (test_support/checkpoint_layout.hpp reads them).
+target_link_libraries(bench_refused_inputs_keep_outputs PRIVATE fisherkit::agent)

@@ -1,5 +1,6 @@
 // bench_inversion end to end on a short run (10 episodes, every 5th update, fixed seed): the files
 // of the analysis contract, what the study must show, the replay of its own log, bad options.
+#include <fisherkit/bench/method.hpp>
 #include <fisherkit/fisher/fisher_log.hpp>
 #include <fisherkit/test_support/readme.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
@@ -12,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -128,14 +130,29 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
   EXPECT_EQ(run["seed"], 3);
   EXPECT_GT(run["wall_seconds"].get<double>(), 0);
   EXPECT_TRUE(run["library_versions"].contains("eigen"));
+  ASSERT_TRUE(run.contains("build"));
+  EXPECT_TRUE(run["build"]["native"].is_boolean());
+  EXPECT_FALSE(run["build"]["isa"].get<std::string>().empty()) << run["build"];
+  EXPECT_TRUE(run["build"]["features"].is_string());
+  EXPECT_NE(run["build"]["tanh"].get<std::string>().find("Sleef_tanh"), std::string::npos);
+  // What the timings ran on: one BLAS thread unless --threads (or OPENBLAS_NUM_THREADS) said so.
+  EXPECT_NE(run["library_versions"]["blas"].get<std::string>().find("OpenBLAS"), std::string::npos);
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) {
+    EXPECT_EQ(run["blas_threads"], 1);
+  }
 }
 
 TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
   ASSERT_EQ(live_status, 0);
   const Csv pu = read_csv(live() / "per_update.csv");
   const Csv eig = read_csv(live() / "eigen.csv");
-  const std::vector<std::string> methods{"minres-qlp", "cg",      "gauss-jordan",
-                                         "cholesky",   "cholmod", "woodbury"};
+  // Every registered method but the reference, in registry order.
+  std::vector<std::string> methods;
+  for (fisherkit::bench::Method m : fisherkit::bench::study_methods())
+    methods.emplace_back(m->name);
+  for (const char* m : {"minres-qlp", "cg", "minres-qlp-jacobi", "cg-jacobi", "kfac",
+                        "gauss-jordan", "lapack-inverse", "cholesky", "cholmod", "woodbury"})
+    EXPECT_NE(std::find(methods.begin(), methods.end(), m), methods.end()) << m;
   ASSERT_GE(eig.rows.size(), 5u);
   ASSERT_EQ(pu.rows.size(), methods.size() * eig.rows.size());
   for (std::size_t u = 0; u < eig.rows.size(); ++u) {
@@ -153,7 +170,8 @@ TEST_F(BenchInversion, EveryComparedUpdateHasOneRowPerMethodInOrder) {
 TEST_F(BenchInversion, ExactMethodsAgreeWithTheReferenceStep) {
   ASSERT_EQ(live_status, 0);
   const Csv pu = read_csv(live() / "per_update.csv");
-  const std::set<std::string> exact{"gauss-jordan", "cholesky", "cholmod", "woodbury"};
+  const std::set<std::string> exact{"gauss-jordan", "lapack-inverse", "cholesky", "cholmod",
+                                    "woodbury"};
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string method = pu.rows[i][pu.column("method")];
     if (exact.count(method) == 0) continue;
@@ -192,7 +210,9 @@ TEST_F(BenchInversion, KrylovStepsPointAlmostAlongTheExactStep) {
   const Csv pu = read_csv(live() / "per_update.csv");
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string method = pu.rows[i][pu.column("method")];
-    if (method != "cg" && method != "minres-qlp") continue;
+    if (method != "cg" && method != "minres-qlp" && method != "cg-jacobi" &&
+        method != "minres-qlp-jacobi")
+      continue;
     EXPECT_LT(pu.number(i, "angle_to_exact"), 0.1) << method << " row " << i;
     EXPECT_GT(pu.number(i, "iterations"), 0);
     EXPECT_LE(pu.number(i, "iterations"), 50);
@@ -274,7 +294,8 @@ TEST_F(BenchInversion, TheReadmePythonBlockOpensTheOutputs) {
   const ToolRun py = fisherkit::test_support::run_program("/usr/bin/python3", {"open_outputs.py"},
                                                           dir.path().string());
   ASSERT_EQ(py.exit_code, 0) << py.err;
-  for (const char* method : {"cg", "minres-qlp", "gauss-jordan", "cholesky", "cholmod", "woodbury"})
+  for (const char* method :
+       {"cg", "minres-qlp", "gauss-jordan", "lapack-inverse", "cholesky", "cholmod", "woodbury"})
     EXPECT_NE(py.out.find(method), std::string::npos) << method << " missing from\n" << py.out;
   EXPECT_NE(py.out.find("CartPole-v0"), std::string::npos) << py.out;  // the log's attributes
 }
@@ -326,8 +347,9 @@ INSTANTIATE_TEST_SUITE_P(Cli, BadOptions,
                          ::testing::Values("--episodes 0", "--episodes many", "--damping -1",
                                            "--damping 0", "--solver-rtol 2", "--solver-rtol 0",
                                            "--maxit 0", "--every 0", "--stepper newton",
-                                           "--env Pong-v0", "--replay /no/such/file.h5",
-                                           "--replay JUNK", "--replay JUNK --episodes 3",
-                                           "--frobnicate", "extra-argument"));
+                                           "--env Pong-v0", "--threads 0", "--threads x",
+                                           "--replay /no/such/file.h5", "--replay JUNK",
+                                           "--replay JUNK --episodes 3", "--frobnicate",
+                                           "extra-argument"));
 
 }  // namespace

@@ -3,11 +3,13 @@
 // its Fisher log), analyze inversion and analyze runs. Each test fills the outputs with known
 // bytes, runs the tool on bad input, expects exit 2 with a message naming the bad file, and
 // compares every output byte for byte. (fisher_solve: tests/solvers/test_fisher_solve_inputs.cpp.)
+#include <fisherkit/test_support/checkpoint_layout.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -187,6 +189,11 @@ TEST(RefusedInputsKeepOutputs, NgdqnResumeOfACorruptRunFolder) {
   const std::string config_json = read_file(run_dir / "config.json");
   const std::string fisher_log = read_file(log);
   ASSERT_GT(checkpoint.size(), 100u);
+  namespace ts = fisherkit::test_support;
+  const std::size_t first_action = ts::checkpoint_layout(checkpoint).replay_actions + 8;
+  // The fuzzers' 22-byte checkpoint: magic, version 1, a 4 GiB configuration length and "{}".
+  const std::string four_gib_length =
+      "FKAGENT1" + std::string("\x01\0\0\0", 4) + std::string("\xff\xff\xff\xff\0\0\0\0", 8) + "{}";
   struct Case {
     std::string name;
     fs::path file;
@@ -197,6 +204,16 @@ TEST(RefusedInputsKeepOutputs, NgdqnResumeOfACorruptRunFolder) {
        checkpoint.substr(0, checkpoint.size() / 2), "checkpoint.bin"},
       {"checkpoint of garbage", run_dir / "checkpoint.bin", "FKCKPT01 but nothing after",
        "checkpoint.bin"},
+      {"checkpoint whose configuration is not JSON", run_dir / "checkpoint.bin",
+       ts::with_config(checkpoint, R"({"preset": )"),
+       "checkpoint.bin: checkpoint corrupt at config: not JSON"},
+      {"checkpoint with a 4 GiB length in 22 bytes", run_dir / "checkpoint.bin", four_gib_length,
+       "checkpoint.bin: checkpoint corrupt at config: 4294967295 bytes announced, 2 left"},
+      // NGDQN's TD loss refused it only at the first update, after episodes.csv was rewritten.
+      {"checkpoint with a replay action CartPole does not have", run_dir / "checkpoint.bin",
+       ts::patched<std::int32_t>(checkpoint, first_action, 7),
+       "checkpoint.bin: checkpoint replay memory is corrupt: transition 0 has action 7, outside "
+       "[0, 2)"},
       {"run.json with log_every 0", run_dir / "run.json",
        R"({"log_fisher": ")" + log.string() +
            R"(", "log_every": 0, "log_episodes": -1, "checkpoint_every": 1})",

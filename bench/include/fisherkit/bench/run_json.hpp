@@ -81,7 +81,8 @@ struct RunSettings {
 /// The study options of the settings: Krylov settings, seed, cross-check and dense budget.
 StudyOptions study_options(const RunSettings& settings);
 
-/// The settings plus cpu_model, git_revision, library_versions, the plan (method_schedule: each
+/// The settings plus cpu_model, git_revision, library_versions, build (fisher::build_json: native
+/// or portable, the instruction set, the tanh), the plan (method_schedule: each
 /// method's schedule, every and reason; cross_check: enabled and reason) and the run's totals
 /// (updates compared, wall_seconds; null while the run is going).
 nlohmann::ordered_json run_json(const RunSettings& settings, const StudyPlan& plan,
