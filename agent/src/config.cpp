@@ -190,13 +190,15 @@ void check_store_sizes(const Config& c, const envs::Env& env, const solvers::Met
   over("memory_size", c.memory_size * (2 * obs + 3),
        "the replay memory (memory_size x (2 x " + std::to_string(env.observation_size()) +
            " observations + 3))");
-  double params = 0, units = obs + actions, fan_in = obs;
+  double params = 0, units = obs + actions, fan_in = obs, kronecker = 0;
   for (const int width : c.hidden_layers) {
     params += (fan_in + 1) * width;
+    kronecker += (fan_in + 1) * (fan_in + 1) + double(width) * width;
     units += width;
     fan_in = width;
   }
   params += (fan_in + 1) * actions;
+  kronecker += (fan_in + 1) * (fan_in + 1) + actions * actions;
   over("hidden_layers", 4 * params,
        "the parameter vectors (theta, the target network's, Adam's two moments: 4 x " +
            std::to_string(static_cast<long long>(params)) + " parameters)");
@@ -215,6 +217,10 @@ void check_store_sizes(const Config& c, const envs::Env& env, const solvers::Met
       break;
     case solvers::Input::factor: over("solver", rows * params, by + "J"); break;
     case solvers::Input::gram: over("solver", rows * rows, by + "Gram J J^T"); break;
+    case solvers::Input::diagonal: break;  // one more parameter vector
+    case solvers::Input::kronecker:
+      over("solver", kronecker, by + "Kronecker factors (per layer (fan_in + 1)^2 + fan_out^2)");
+      break;
   }
 }
 

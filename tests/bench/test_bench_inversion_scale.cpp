@@ -2,6 +2,7 @@
 // angles from the Gram reference for every method that runs and the p x p methods skipped with
 // their reasons; the budget's skip and every-K-th decisions on the CartPole net, written into
 // summary.md and summary.json and reproduced by a replay; the new options' bad values.
+#include <fisherkit/bench/method.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
 
 #include <gtest/gtest.h>
@@ -84,18 +85,23 @@ TEST(BenchInversionScale, LunarLanderGetsExactAnglesAndSkipsThePxPMethods) {
   const Csv pu = read_csv(out / "per_update.csv");
   const Csv eig = read_csv(out / "eigen.csv");
   ASSERT_GE(eig.rows.size(), 1u);
-  ASSERT_EQ(pu.rows.size(), 3 * eig.rows.size());
-  const std::vector<std::string> methods{"minres-qlp", "cg", "woodbury"};
+  // Every method that works without a p x p matrix, in registry order.
+  const std::vector<std::string> methods{"minres-qlp", "cg",   "minres-qlp-jacobi",
+                                         "cg-jacobi",  "kfac", "woodbury"};
+  ASSERT_EQ(pu.rows.size(), methods.size() * eig.rows.size());
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string& method = pu.text(i, "method");
     SCOPED_TRACE(method + " row " + std::to_string(i));
-    EXPECT_EQ(method, methods[i % 3]);
+    EXPECT_EQ(method, methods[i % methods.size()]);
     const double angle = pu.number(i, "angle_to_exact");
     ASSERT_TRUE(std::isfinite(angle));
     EXPECT_TRUE(std::isnan(pu.number(i, "angle_to_cross_check")));
     if (method == "woodbury") {
       EXPECT_LT(angle, 1e-8);
       EXPECT_LT(pu.number(i, "relative_residual"), 1e-10);
+    } else if (method == "kfac") {
+      EXPECT_LT(angle, 1.5);  // a model of F: its own angle, not a tolerance's
+      EXPECT_EQ(pu.number(i, "iterations"), 0);
     } else {
       EXPECT_LT(angle, 0.5);
       EXPECT_LE(pu.number(i, "iterations"), 10);
@@ -115,7 +121,7 @@ TEST(BenchInversionScale, LunarLanderGetsExactAnglesAndSkipsThePxPMethods) {
   const nlohmann::json run_json = read_json(out / "run.json");
   EXPECT_EQ(run_json["layers"], nlohmann::json::parse("[8, 256, 128, 4]"));
   EXPECT_EQ(run_json["cross_check"]["enabled"], false);
-  for (const char* skipped : {"gauss-jordan", "cholesky", "cholmod"}) {
+  for (const char* skipped : {"gauss-jordan", "lapack-inverse", "cholesky", "cholmod"}) {
     EXPECT_EQ(run_json["method_schedule"][skipped]["schedule"], "skipped") << skipped;
     EXPECT_NE(run_json["method_schedule"][skipped]["reason"], "") << skipped;
   }
@@ -171,8 +177,9 @@ TEST(BenchInversionScale, TheBudgetsDecisionsAndReasonsReachTheSummary) {
   ASSERT_GE(eig.rows.size(), 3u);
   std::size_t row = 0;
   for (std::size_t u = 0; u < eig.rows.size(); ++u) {
-    std::vector<std::string> expected{"minres-qlp", "cg", "woodbury"};
-    if (u % 2 == 0) expected.insert(expected.begin() + 2, "cholmod");
+    std::vector<std::string> expected{"minres-qlp", "cg",   "minres-qlp-jacobi",
+                                      "cg-jacobi",  "kfac", "woodbury"};
+    if (u % 2 == 0) expected.insert(expected.end() - 1, "cholmod");
     for (const std::string& method : expected) {
       ASSERT_LT(row, pu.rows.size());
       EXPECT_EQ(pu.text(row, "update"), eig.text(u, "update"));
@@ -212,7 +219,7 @@ TEST(BenchInversionScale, TheBudgetsDecisionsAndReasonsReachTheSummary) {
                          (legacy / "out").string());
   ASSERT_EQ(lr.exit_code, 0) << lr.err;
   const Csv all = read_csv(legacy / "out" / "per_update.csv");
-  EXPECT_EQ(all.rows.size(), 6 * eig.rows.size());
+  EXPECT_EQ(all.rows.size(), fisherkit::bench::study_methods().size() * eig.rows.size());
 }
 
 class BadScaleOptions : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};

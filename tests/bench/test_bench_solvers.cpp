@@ -26,11 +26,16 @@ using fisherkit::test_support::ToolRun;
 const std::string kComparePy = "/usr/share/benchmark/compare.py";
 
 // The study's methods: every registered method but the reference, as bench_solvers registers them.
-const std::vector<std::string> kMethods = [] {
-  std::vector<std::string> names;
-  for (fisherkit::bench::Method m : fisherkit::bench::study_methods()) names.emplace_back(m->name);
+// Read on first use: the registry's entries are globals of other translation units, so a global
+// initialised from them here could read them before they are constructed.
+const std::vector<std::string>& study_method_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (fisherkit::bench::Method m : fisherkit::bench::study_methods()) v.emplace_back(m->name);
+    return v;
+  }();
   return names;
-}();
+}
 
 class BenchSolvers : public ::testing::Test {
  protected:
@@ -98,18 +103,27 @@ TEST_F(BenchSolvers, ReportsEverySolverOnEachLoggedSnapshotWithCountersAndVersio
       ASSERT_TRUE(b.contains(counter)) << counter;
     EXPECT_EQ(b["p"].get<double>(), 450.0);  // CartPole's 4-64-2 network
     EXPECT_EQ(b["n"].get<double>(), 32.0);
-    // Every method reaches the exact step: Krylov ones to rtol, exact ones to rounding.
-    const bool krylov =
-        name.find("/cg/") != std::string::npos || name.find("/minres-qlp/") != std::string::npos;
+    // Exact methods reach the exact step to rounding, iterative ones to their rtol; K-FAC's step
+    // solves its model, so it is only held to pointing the same way.
+    const std::string method =
+        name.substr(name.find('/') + 1, name.rfind('/') - name.find('/') - 1);
+    const fisherkit::solvers::MethodInfo* info = fisherkit::solvers::find_method(method);
+    ASSERT_NE(info, nullptr) << method;
+    if (info->approximate) {
+      EXPECT_LT(b["angle_to_exact"].get<double>(), 1.0);
+      EXPECT_GT(b["step_norm"].get<double>(), 0.0);
+      continue;
+    }
+    const bool krylov = !info->exact;
     EXPECT_LT(b["angle_to_exact"].get<double>(), krylov ? 1e-2 : 1e-6);
     EXPECT_LT(b["relative_residual"].get<double>(), krylov ? 1e-3 : 1e-10);
     EXPECT_NEAR(b["step_norm"].get<double>(), b["exact_step_norm"].get<double>(),
                 (krylov ? 1e-2 : 1e-9) * b["exact_step_norm"].get<double>());
   }
-  for (const std::string& m : kMethods)
+  for (const std::string& m : study_method_names())
     for (const char* snapshot : {"0", "1"})
       EXPECT_EQ(names.count("fisher_log/" + m + "/snapshot:" + snapshot), 1u) << m << snapshot;
-  EXPECT_EQ(names.size(), 2 * kMethods.size());
+  EXPECT_EQ(names.size(), 2 * study_method_names().size());
 }
 
 TEST_F(BenchSolvers, ItsJsonIsReadByGoogleBenchmarksComparePy) {
@@ -120,7 +134,7 @@ TEST_F(BenchSolvers, ItsJsonIsReadByGoogleBenchmarksComparePy) {
       "/usr/bin/python3",
       {kComparePy, "benchmarks", (dir_ / "a.json").string(), (dir_ / "b.json").string()});
   ASSERT_EQ(cmp.exit_code, 0) << cmp.err;
-  for (const std::string& m : kMethods)
+  for (const std::string& m : study_method_names())
     EXPECT_NE(cmp.out.find("fisher_log/" + m + "/snapshot:1"), std::string::npos) << m;
   EXPECT_NE(cmp.out.find("OVERALL_GEOMEAN"), std::string::npos) << cmp.out;
 }

@@ -114,13 +114,13 @@ TEST(BenchmarkSuites, BenchSolversCoversEverySolverAndEstimatorAtThePapersSizes)
 TEST(BenchmarkSuites, BenchSolversDenseMethodsReportTheirRateAgainstDgemm) {
   const ScratchFolder dir("bench");
   const auto json = dir / "dense.json";
-  const ToolRun r =
-      run_tool("bench_solvers",
-               {"--threads", "2",
-                "--benchmark_filter=BM_(Dgemm/p:450|DenseCholesky/p:450/neglog10_d:2|LapackInverse/"
-                "p:450/neglog10_d:2|FisherFromJacobian/p:450)$",
-                "--benchmark_min_time=0.01", "--benchmark_out=" + json.string(),
-                "--benchmark_out_format=json"});
+  const ToolRun r = run_tool(
+      "bench_solvers",
+      {"--threads", "2",
+       "--benchmark_filter=^BM_(Dgemm/p:450|DenseCholesky/p:450/neglog10_d:2|LapackInverse/"
+       "p:450/neglog10_d:2|FisherFromJacobian/p:450)/",
+       "--benchmark_min_time=0.01", "--benchmark_out=" + json.string(),
+       "--benchmark_out_format=json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(json);
   const auto report = nlohmann::json::parse(in);
@@ -137,7 +137,9 @@ TEST(BenchmarkSuites, BenchSolversDenseMethodsReportTheirRateAgainstDgemm) {
     EXPECT_GT(b["of_dgemm"].get<double>(), 0.0);
     EXPECT_EQ(b["blas_threads"].get<double>(), 2.0);
     // BM_Dgemm sets the reference the later ones are measured against: its own fraction is 1.
-    if (name.rfind("BM_Dgemm/", 0) == 0) EXPECT_DOUBLE_EQ(b["of_dgemm"].get<double>(), 1.0);
+    if (name.rfind("BM_Dgemm/", 0) == 0) {
+      EXPECT_DOUBLE_EQ(b["of_dgemm"].get<double>(), 1.0);
+    }
   }
   EXPECT_EQ(seen, (std::set<std::string>{"BM_Dgemm", "BM_DenseCholesky", "BM_LapackInverse",
                                          "BM_FisherFromJacobian"}));

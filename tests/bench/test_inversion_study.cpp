@@ -171,8 +171,11 @@ TEST(InversionStudy, ThePlanThinsAndSkipsThePxPMethods) {
     std::vector<std::string> names;
     for (const MethodMetrics& m : r.methods) names.emplace_back(to_string(m.method));
     const std::vector<std::string> expected =
-        comparison % 3 == 0 ? std::vector<std::string>{"minres-qlp", "cg", "cholmod", "woodbury"}
-                            : std::vector<std::string>{"minres-qlp", "cg", "woodbury"};
+        comparison % 3 == 0
+            ? std::vector<std::string>{"minres-qlp", "cg",      "minres-qlp-jacobi", "cg-jacobi",
+                                       "kfac",       "cholmod", "woodbury"}
+            : std::vector<std::string>{"minres-qlp", "cg",   "minres-qlp-jacobi",
+                                       "cg-jacobi",  "kfac", "woodbury"};
     EXPECT_EQ(names, expected) << "comparison " << comparison;
     EXPECT_TRUE(std::isnan(r.eigen.lambda_max_cross_check));
     for (const MethodMetrics& m : r.methods) {

@@ -1,6 +1,8 @@
 // Gauss-Jordan inversion with partial pivoting: the paper's "true inverse".
 #include "fisherkit/solvers/gauss_jordan.hpp"
 
+#include "fisherkit/solvers/matrix_market.hpp"
+
 #include "exact_problems.hpp"
 
 #include <gtest/gtest.h>
@@ -27,8 +29,8 @@ TEST_P(GaussJordanInverse, MatchesTheLuInverseOfAGeneralMatrix) {
   EXPECT_LE((r.inverse * a - Matrix::Identity(n, n)).norm(), 1e-10 * n);
 }
 
-// Sizes around the leaf and panel widths (8 and 128) exercise partial leaves, partial panels and
-// several panels.
+// Sizes around the leaf and panel widths (8 and 16, and the former 128) exercise partial leaves,
+// partial panels and several panels.
 INSTANTIATE_TEST_SUITE_P(Sizes, GaussJordanInverse,
                          ::testing::Values(1, 2, 7, 8, 9, 63, 64, 65, 127, 128, 129, 200, 257));
 
@@ -49,6 +51,27 @@ TEST(GaussJordan, EveryBlockingGivesTheSameInverse) {
     ASSERT_TRUE(e.run());
     EXPECT_LE((m - reference).norm(), 1e-11 * reference.norm());
   }
+}
+
+// On a Fisher system — low rank plus a small damping, where blocked Gauss-Jordan's explicit block
+// elimination matrices grow — the default blocking solves as accurately as the unblocked
+// elimination (within a small factor; 128-column panels were 1,900 times worse on this system).
+TEST(GaussJordan, TheBlockingKeepsTheUnblockedResidualOnAFisherSystem) {
+  const std::string dir = std::string(FISHERKIT_SHARED_DIR) + "/golden/solvers/c02_fisher_damped/";
+  const Matrix a = read_matrix_market(dir + "A.mtx");
+  const Vector b = read_matrix_market_vector(dir + "b.mtx");
+  const auto residual = [&](Eigen::Index panel, Eigen::Index leaf) {
+    Matrix m = a;
+    detail::GaussJordanElimination e(m, 1e-300, panel, leaf);
+    EXPECT_TRUE(e.run());
+    return (a * (m * b) - b).norm() / b.norm();
+  };
+  const double unblocked = residual(1, 1);
+  EXPECT_LT(unblocked, 1e-9);
+  EXPECT_LE(residual(kGaussJordanPanel, kGaussJordanLeaf), 4 * unblocked);
+  const SolveResult r = gauss_jordan_solve(a, b);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LE((a * r.x - b).norm() / b.norm(), 4 * unblocked);
 }
 
 TEST(GaussJordan, PivotsWhereAZeroDiagonalWouldStopNaiveElimination) {

@@ -158,7 +158,10 @@ TEST(MethodRegistry, ASourceGivingNoneOfAMethodsInputsIsRefused) {
   EXPECT_FALSE(source_gives_an_input(*find_method("woodbury"), false));
   for (const MethodInfo* m : methods()) {
     SCOPED_TRACE(std::string(m->name));
-    EXPECT_TRUE(source_gives_an_input(*m, true));
+    // An explicit J serves every method but those that need a network's layer factors (kfac).
+    if (!m->accepts(Input::kronecker)) {
+      EXPECT_TRUE(source_gives_an_input(*m, true));
+    }
     if (source_gives_an_input(*m, false)) continue;
     MatrixSystem matrix(a);
     SolveResult r;

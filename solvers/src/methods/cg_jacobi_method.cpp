@@ -7,7 +7,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo cg_jacobi_method{
+extern constinit const MethodInfo cg_jacobi_method{
     "cg-jacobi",
     "CG preconditioned by the exact diagonal, M = diag(A) + d I (needs products and A's diagonal)",
     {Input::diagonal},

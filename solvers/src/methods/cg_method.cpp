@@ -4,7 +4,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo cg_method{
+extern constinit const MethodInfo cg_method{
     "cg",
     "conjugate gradients: SPD systems (nonpositive curvature is a status, never convergence)",
     {Input::products},

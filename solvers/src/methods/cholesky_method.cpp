@@ -6,7 +6,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo cholesky_method{
+extern constinit const MethodInfo cholesky_method{
     "cholesky",
     "dense Cholesky of the explicit A + d I (LAPACK dpotrf)",
     {Input::matrix},

@@ -40,7 +40,7 @@ class CholmodMethod final : public SolveMethod {
 
 }  // namespace
 
-extern const MethodInfo cholmod_method{
+extern constinit const MethodInfo cholmod_method{
     "cholmod",
     "sparse Cholesky (SuiteSparse CHOLMOD), from J: one symbolic analysis for every update",
     {Input::factor, Input::matrix},

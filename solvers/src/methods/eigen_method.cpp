@@ -5,7 +5,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo eigen_method{
+extern constinit const MethodInfo eigen_method{
     "eigen",
     "symmetric eigendecomposition (minimum-length solution)",
     {Input::matrix},

@@ -5,7 +5,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo gauss_jordan_method{
+extern constinit const MethodInfo gauss_jordan_method{
     "gauss-jordan",
     "Gauss-Jordan inverse with partial pivoting (the paper's explicit inverse)",
     {Input::matrix},

@@ -181,7 +181,7 @@ class KfacMethod final : public SolveMethod {
 
 }  // namespace
 
-extern const MethodInfo kfac_method{
+extern constinit const MethodInfo kfac_method{
     "kfac",
     "K-FAC (Martens & Grosse 2015): block-diagonal Kronecker-factored model of A, factored "
     "damping; approximate (needs a network's layer factors)",

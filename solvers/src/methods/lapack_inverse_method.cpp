@@ -5,7 +5,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo lapack_inverse_method{
+extern constinit const MethodInfo lapack_inverse_method{
     "lapack-inverse",
     "LAPACK LU inverse (dgetrf + dgetri; numpy.linalg.inv's LU), then x = A^-1 b",
     {Input::matrix},

@@ -6,7 +6,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo minres_qlp_jacobi_method{
+extern constinit const MethodInfo minres_qlp_jacobi_method{
     "minres-qlp-jacobi",
     "MINRES-QLP preconditioned by the exact diagonal, M = |diag(A) + d I| (products and A's "
     "diagonal)",

@@ -4,7 +4,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo minres_qlp_method{
+extern constinit const MethodInfo minres_qlp_method{
     "minres-qlp",
     "MINRES-QLP (Choi, Paige & Saunders 2011): symmetric, indefinite and singular included",
     {Input::products},

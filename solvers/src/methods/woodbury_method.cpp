@@ -5,7 +5,7 @@
 
 namespace fisherkit::solvers {
 
-extern const MethodInfo woodbury_method{
+extern constinit const MethodInfo woodbury_method{
     "woodbury",
     "exact low-rank solve of s J^T J + d I through the Gram matrix J J^T (needs J or its Gram)",
     {Input::gram},

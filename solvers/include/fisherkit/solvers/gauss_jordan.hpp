@@ -10,11 +10,11 @@
 // of columns B, restricted to B, those columns hold the block's elimination matrix E (the identity
 // elsewhere), and any other columns X become E Π X = Y + W Y_B − [Y_B in rows B], with Y = Π X
 // (X with the block's row interchanges applied), W the block's columns and Y_B Y's rows B: one
-// dgemm. Blocks are kGaussJordanPanel columns wide, and each is itself eliminated recursively in
-// halves (the second half updated by the first's dgemm, then the first by the second's) down to
-// kGaussJordanLeaf columns of rank-one updates; row interchanges reach a column only when its
-// next update does, a block of columns at a time, instead of sweeping the whole matrix at every
-// step.
+// dgemm. Blocks are kGaussJordanPanel columns wide (16: why so narrow is said there), and each is
+// itself eliminated recursively in halves (the second half updated by the first's dgemm, then the
+// first by the second's) down to kGaussJordanLeaf columns of rank-one updates; row interchanges
+// reach a column only when its next update does, a block of columns at a time, instead of sweeping
+// the whole matrix at every step.
 //
 // Singularity: when the largest candidate pivot |M_ik| (i >= k) is at or below
 // n · eps · max|A + d I| the matrix is reported singular (detail::pivot_tolerance) and no inverse
@@ -34,7 +34,16 @@
 namespace fisherkit::solvers {
 
 /// Columns eliminated together before the rest of the matrix is updated by one matrix product.
-inline constexpr Eigen::Index kGaussJordanPanel = 128;
+///
+/// Narrow on purpose. A block's update multiplies by its elimination matrix E formed explicitly,
+/// which holds the inverse of the block's triangular part: the wider the block, the larger E and
+/// the rounding it spreads. Gauss-Jordan's left residual ‖X A − I‖ does not notice, but the
+/// solve's ‖A X b − b‖ does: on golden c02 (p = 450, F = JᵀJ/64 + 1e-4 I, the low rank plus small
+/// damping of every Fisher system here) the unblocked elimination leaves ‖A x − b‖ / ‖b‖ =
+/// 9.9e-11, panels of 8 and 16 columns 2.0e-10 and 2.4e-10, 32 and 64 4.9e-10 and 1.2e-9, 128
+/// 1.9e-7 (and 24 or 48 up to 3e-8: the error follows where the block boundaries fall). At p =
+/// 450 the 16-wide panels are as fast as the 128-wide, at p = 1,500 about 25 % slower.
+inline constexpr Eigen::Index kGaussJordanPanel = 16;
 /// Within a panel, blocks this narrow are eliminated by rank-one updates.
 inline constexpr Eigen::Index kGaussJordanLeaf = 8;
 

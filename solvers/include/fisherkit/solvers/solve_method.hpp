@@ -8,8 +8,12 @@
 #include "fisherkit/solvers/solve_result.hpp"
 #include "fisherkit/solvers/system_source.hpp"
 
+#include <array>
+#include <cstddef>
+#include <initializer_list>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
@@ -86,12 +90,34 @@ class SolveMethod {
   const MethodInfo* info_;
 };
 
+/// What a method can work from, in order of preference: a fixed-capacity list, so that a
+/// MethodInfo is a literal type and every registry entry is constant-initialised (constinit).
+/// A registry read from another translation unit's static initialiser then never sees an entry
+/// before it is constructed.
+class InputList {
+ public:
+  constexpr InputList(std::initializer_list<Input> inputs) {
+    if (inputs.size() > all_inputs.size())
+      throw std::invalid_argument("InputList: too many inputs");
+    for (Input i : inputs) items_[size_++] = i;
+  }
+  constexpr const Input* begin() const { return items_.data(); }
+  constexpr const Input* end() const { return items_.data() + size_; }
+  constexpr std::size_t size() const { return size_; }
+  constexpr bool empty() const { return size_ == 0; }
+  constexpr Input front() const { return items_[0]; }
+
+ private:
+  std::array<Input, all_inputs.size()> items_{};
+  std::size_t size_ = 0;
+};
+
 /// A registered method: its name (as in per_update.csv and every CLI), what it needs, and the
 /// factory. One file per method defines its MethodInfo; method_registry.cpp lists them.
 struct MethodInfo {
   std::string_view name;
   std::string_view summary;             ///< one line for --help and the README
-  std::vector<Input> inputs;            ///< what it can work from, in order of preference
+  InputList inputs;                     ///< what it can work from, in order of preference
   bool exact = true;                    ///< false: iterative, stops at a tolerance
   bool singular_ok = false;             ///< solves singular A + d I (minimum-length solution)
   bool needs_positive_damping = false;  ///< refuses d = 0 whatever A
