@@ -174,8 +174,12 @@ void BM_Step(benchmark::State& state, const char* method_name) {
   settings.verify_at_exit = false;
   const auto method = solvers::method(method_name).make(settings);
   solvers::SolveResult result;
+  // As the agent's update takes it: one forward pass per step into a workspace that lives
+  // across steps, F on that pass, a fresh source over it, the method (and its storage) reused.
+  MlpWorkspace forward;
   for (auto _ : state) {
-    const FisherOperator f(p.net, p.theta, p.states);
+    p.net.forward(p.theta, p.states, forward);
+    const FisherOperator f(p.net, p.theta, forward);
     FisherSource source(f);
     method->solve(source, g, 6.0, result);
     benchmark::DoNotOptimize(result.x.data());

@@ -30,6 +30,9 @@ def run(cmd, core, env):
     return proc.stdout
 
 
+COUNTERS = {}  # a benchmark's counters (iterations, relative_residual), from its last run
+
+
 def gbench(binary, args, core, env):
     out = run([str(binary), "--benchmark_format=json"] + args, core, env)
     times = {}
@@ -38,6 +41,7 @@ def gbench(binary, args, core, env):
         if b.get("error_occurred"):
             sys.exit(f"compare.py: {b['name']}: {b.get('error_message')}")
         times[b["name"]] = b["real_time"] * scale[b["time_unit"]]
+        COUNTERS[b["name"]] = b
     return times
 
 
@@ -77,7 +81,7 @@ def main():
     env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
     min_time = f"--benchmark_min_time={args.min_time}"
 
-    ours, torch, scipy = {}, {}, {}
+    ours, torch, scipy, scipy_info = {}, {}, {}, {}
     for r in range(args.rounds):
         print(f"compare.py: round {r + 1} of {args.rounds}", file=sys.stderr)
         t = gbench(bin_dir / "bench_fisher",
@@ -99,6 +103,7 @@ def main():
                                    str(system), "--rtol", "1e-6", "--repetitions", "3",
                                    "--min-time", str(args.min_time)], args.core, env)):
             scipy.setdefault((rec["case"], rec["method"]), []).append(rec["seconds"])
+            scipy_info[(rec["case"], rec["method"])] = rec
 
     med = statistics.median
 
@@ -132,10 +137,15 @@ def main():
         s, name = best(("exact_step", "4-64-2", n, "float64"))
         row(f"exact step (explicit J, F, Cholesky), 4-64-2, n = {n}",
             med(ours[f"BM_Step/cholesky/net:0/n:{n}"]), s, name)
+    # Each side stops on its own test at the same rtol, so the rows say where each stopped:
+    # iterations and the true relative residual ‖b − A x‖ / ‖b‖ reached.
     for ours_name, peer in (("minres-qlp", "minres"), ("cg", "cg")):
-        row(f"{ours_name} on golden c02 (p = 450), rtol 1e-6",
-            med(ours[f"system/c02_fisher_damped/{ours_name}"]), med(scipy[("solve", peer)]),
-            f"SciPy {peer}")
+        key = f"system/c02_fisher_damped/{ours_name}"
+        o, p = COUNTERS[key], scipy_info[("solve", peer)]
+        row(f"{ours_name} on golden c02 (p = 450), rtol 1e-6 (fisherkit {o['iterations']:.0f} "
+            f"iterations to ‖r‖/‖b‖ = {o['relative_residual']:.1e}, SciPy {p['iterations']} to "
+            f"{p['relative_residual']:.1e})",
+            med(ours[key]), med(scipy[("solve", peer)]), f"SciPy {peer}")
 
     versions = run([args.python, "-c",
                     "import torch, scipy, numpy; print(torch.__version__, scipy.__version__, "

@@ -104,7 +104,7 @@ def main():
         "# Cost against p",
         "",
         f"`bench_fisher --benchmark_filter={args.filter}` on {context.get('host_name', '?')}, "
-        f"pinned to core {args.core}; isa: {context.get('isa', context.get('build_isa', 'not recorded'))}. "
+        f"pinned to core {args.core}; isa: {context.get('fisherkit_isa', context.get('isa', 'not recorded'))}. "
         "Fitted b in time ≈ a·p^b (least squares on log-log).",
         "",
         "| method | n | p | fitted exponent b | times (ms, by p) |",

@@ -2,6 +2,7 @@
 
 #include "fisherkit/solvers/blas.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace fisherkit::fisher {
@@ -37,38 +38,62 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
   const Eigen::Index k = net.outputs();
   const Eigen::Index m = n * k;
   const int L = net.num_layers();
-  // Accumulated in output-major order (row a·n + i), permuted at the end.
-  Matrix om = Matrix::Zero(m, m);
-  Matrix hh(n, n);
-  Matrix dd = Matrix::Zero(m, m);  // dsyrk fills the lower triangle; the upper stays zero
+  // G = Σ_l (D_l D_lᵀ) ∘ ((H_l H_lᵀ + 1) ⊗ 1_{k×k}), with D_l the per-output adjoints of layer l
+  // and H_l its input, built in J's sample-major row order (row i·k + a) and in the lower
+  // triangle only, column by column, then mirrored once. (Accumulating in the seeds' output-major
+  // order and permuting at the end read half the matrix transposed: three quarters of the time
+  // at m = 512.)
+  Matrix& hh = ws.gram_hh_;
+  Matrix& dd = ws.gram_dd_;
+  Matrix& rows = ws.gram_om_;  // the seeds in sample-major order
+  Vector& expanded = ws.gram_column_;
+  gram.setZero(m, m);
+  hh.resize(n, n);
+  dd.resize(m, m);
+  expanded.resize(m);
   for (int l = 0; l < L; ++l) {
     const Matrix& h = ws.layer_input(l);
     hh.setConstant(1.0);  // the bias column of [h; 1]
     solvers::blas::syrk_lower(solvers::blas::Op::none, 1.0, h, 1.0, hh);
-    hh.triangularView<Eigen::StrictlyUpper>() = hh.transpose();
     if (l == L - 1) {
-      // Output layer: δ_{ia} = e_a, so only the diagonal output blocks get H Hᵀ + 1.
-      for (Eigen::Index a = 0; a < k; ++a) om.block(a * n, a * n, n, n) += hh;
+      // Output layer: δ_{ia} = e_a, so G((i,a), (j,b)) gains [a = b] (H Hᵀ + 1)(i, j).
+      for (Eigen::Index j = 0; j < n; ++j)
+        for (Eigen::Index b = 0; b < k; ++b) {
+          double* col = gram.col(j * k + b).data();
+          for (Eigen::Index i = j; i < n; ++i) col[i * k + b] += hh(i, j);
+        }
       continue;
     }
-    const Matrix& seed = ws.output_seed(l);
-    solvers::blas::syrk_lower(solvers::blas::Op::none, 1.0, seed, 0.0, dd);
-    for (Eigen::Index b = 0; b < k; ++b)
-      for (Eigen::Index a = b; a < k; ++a)
-        om.block(a * n, b * n, n, n).array() += dd.block(a * n, b * n, n, n).array() * hh.array();
-  }
-  // Only the lower output blocks (and the lower triangle of the diagonal blocks of dd) are
-  // valid; rebuild the full symmetric matrix while permuting to sample-major order.
-  gram.resize(m, m);
-  for (Eigen::Index b = 0; b < k; ++b)
-    for (Eigen::Index j = 0; j < n; ++j)
+    const Matrix& seed = ws.output_seed(l);  // row a·n + i
+    rows.resize(m, seed.cols());
+    for (Eigen::Index o = 0; o < seed.cols(); ++o) {  // column by column: both stay in cache
+      const double* from = seed.col(o).data();
+      double* to = rows.col(o).data();
       for (Eigen::Index a = 0; a < k; ++a)
-        for (Eigen::Index i = 0; i < n; ++i) {
-          Eigen::Index r = a * n + i;
-          Eigen::Index c = b * n + j;
-          if (r < c) std::swap(r, c);
-          gram(i * k + a, j * k + b) = om(r, c);
-        }
+        for (Eigen::Index i = 0; i < n; ++i) to[i * k + a] = from[a * n + i];
+    }
+    solvers::blas::syrk_lower(solvers::blas::Op::none, 1.0, rows, 0.0, dd);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      // (H Hᵀ + 1)(i, j) for i ≥ j, each repeated for the k outputs of sample i.
+      for (Eigen::Index i = j; i < n; ++i) expanded.segment(i * k, k).setConstant(hh(i, j));
+      for (Eigen::Index b = 0; b < k; ++b) {
+        const Eigen::Index c = j * k + b;
+        gram.col(c).tail(m - c) += dd.col(c).tail(m - c).cwiseProduct(expanded.tail(m - c));
+      }
+    }
+  }
+  // The upper triangle from the lower, in tiles that stay in cache.
+  constexpr Eigen::Index kTile = 64;
+  for (Eigen::Index c0 = 0; c0 < m; c0 += kTile)
+    for (Eigen::Index r0 = c0; r0 < m; r0 += kTile) {
+      const Eigen::Index rows_in = std::min(kTile, m - r0), cols_in = std::min(kTile, m - c0);
+      if (r0 == c0) {
+        auto tile = gram.block(r0, c0, rows_in, cols_in);
+        tile.triangularView<Eigen::StrictlyUpper>() = tile.transpose();
+      } else {
+        gram.block(c0, r0, cols_in, rows_in) = gram.block(r0, c0, rows_in, cols_in).transpose();
+      }
+    }
 }
 
 Matrix fisher_from_jacobian(const Matrix& jac, Eigen::Index batch_size, double beta) {

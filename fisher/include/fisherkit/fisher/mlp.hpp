@@ -37,6 +37,8 @@ struct MlpSpec {
 };
 
 class Mlp;
+class MlpWorkspace;
+void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matrix& gram);
 
 /// Buffers for one batch size: the cached forward pass (activations and activation derivatives
 /// at the last (θ, S) given to Mlp::forward) and the scratch space of the products. Reused across
@@ -57,6 +59,7 @@ class MlpWorkspace {
 
  private:
   friend class Mlp;
+  friend void jacobian_gram(const Mlp&, ConstVectorRef, MlpWorkspace&, Matrix&);
   const Matrix* states_ = nullptr;
   Eigen::Index n_ = 0;
   std::vector<Matrix> h_;      // h_[l], l ≥ 1: input of layer l; h_.back() = Q
@@ -65,6 +68,11 @@ class MlpWorkspace {
   std::vector<Matrix> delta_;  // adjoints (VJP)
   std::vector<Matrix> seed_;   // per-output adjoints (Jacobian, Gram)
   Vector gemm_a_, gemm_b_;     // GEMM packing buffers (see src/gemm.hpp)
+  // jacobian_gram's scratch (the m × m seed Gram, the seeds reordered, the n × n input Gram, a
+  // column): kept, because fresh pages of that size (2 MB at m = 512) cost more to fault in than
+  // the whole Gram takes to compute.
+  Matrix gram_om_, gram_dd_, gram_hh_;
+  Vector gram_column_;
 };
 
 class Mlp {

@@ -34,12 +34,30 @@ struct WoodburyOptions {
   bool compute_residual = false;
 };
 
+/// The m × m and p-sized storage of a WoodburySolver. A solver given one reuses it, so a loop of
+/// solves at one size (a training run) allocates nothing after the first: fresh pages of the
+/// Gram's size (2 MB at m = 512) cost more to fault in than the factorisation takes.
+struct WoodburyWorkspace {
+  Matrix gram;
+  Matrix k;
+  Vector u, residual, correction;
+};
+
 template <LowRankFactor Factor>
 class WoodburySolver {
  public:
   /// Computes the Gram matrix G = J Jᵀ once; the factor must outlive the solver.
   explicit WoodburySolver(const Factor& factor, WoodburyOptions options = {})
-      : factor_(&factor), options_(options) {
+      : WoodburySolver(factor, options, own_) {}
+  /// The same with its storage in `workspace`, which must outlive the solver and serve one
+  /// solver at a time.
+  WoodburySolver(const Factor& factor, WoodburyOptions options, WoodburyWorkspace& workspace)
+      : factor_(&factor),
+        options_(options),
+        ws_(&workspace),
+        gram_(workspace.gram),
+        k_(workspace.k),
+        u_(workspace.u) {
     if (factor.rows() < 1 || factor.cols() < 1) {
       throw std::invalid_argument("woodbury: the factor J must have at least one row and column");
     }
@@ -55,6 +73,9 @@ class WoodburySolver {
     gram_finite_ = gram_.allFinite();
   }
 
+  WoodburySolver(const WoodburySolver&) = delete;  // it may hold references into itself
+  WoodburySolver& operator=(const WoodburySolver&) = delete;
+
   Eigen::Index rows() const { return factor_->rows(); }  ///< m
   Eigen::Index size() const { return factor_->cols(); }  ///< p, the size of the system
   double scale() const { return options_.scale; }
@@ -64,19 +85,26 @@ class WoodburySolver {
   /// solved_rtol, zero_rhs, non_finite (b, G or a product), not_positive_definite (the m × m
   /// pivot fell below m · eps · ‖s G + d I‖_max, i.e. d is negligible against s G).
   SolveResult solve(ConstVectorRef b, double damping) {
+    SolveResult r;
+    solve(b, damping, r);
+    return r;
+  }
+
+  /// The same into `r`, whose x keeps its storage when the size repeats.
+  void solve(ConstVectorRef b, double damping, SolveResult& r) {
     detail::Stopwatch clock;
     detail::require_size(b.size(), size(), "woodbury", "the right-hand side b");
     if (!std::isfinite(damping) || !(damping > 0)) {
       throw std::invalid_argument("woodbury: damping must be finite and > 0, got " +
                                   std::to_string(damping));
     }
-    SolveResult r = solve_impl(b, damping);
+    if (auto failed = solve_impl(b, damping, r)) r = std::move(*failed);
     r.stats.seconds = clock.seconds();
-    return r;
   }
 
  private:
-  SolveResult solve_impl(ConstVectorRef b, double damping) {
+  // The solution into r; a failure is returned instead.
+  std::optional<SolveResult> solve_impl(ConstVectorRef b, double damping, SolveResult& r) {
     const Eigen::Index p = size();
     if (!b.allFinite()) {
       return detail::failure(p, Status::non_finite,
@@ -87,16 +115,18 @@ class WoodburySolver {
                              "woodbury: the Gram matrix J Jᵀ has a non-finite entry");
     }
     if (b.isZero(0)) return detail::zero_solution(p);
-    if (auto failed = factorize(damping)) return std::move(*failed);
+    if (auto failed = factorize(damping)) return failed;
 
-    SolveResult r;
+    r.stats = SolveStats{};
     r.x.resize(p);
     if (!apply_inverse(b, damping, r.x)) {
       return detail::failure(p, Status::non_finite,
                              "woodbury: a product J v or Jᵀ u is non-finite");
     }
-    Vector residual(p);
-    Vector correction(p);
+    Vector& residual = ws_->residual;
+    Vector& correction = ws_->correction;
+    residual.resize(p);
+    correction.resize(p);
     for (int step = 0; step < options_.refinement_steps; ++step) {
       residual_of(b, damping, r.x, residual);
       if (!apply_inverse(residual, damping, correction)) {
@@ -117,7 +147,7 @@ class WoodburySolver {
     r.message = "woodbury: solved through the m x m Cholesky of s J Jᵀ + d I";
     r.stats.iterations = 1 + options_.refinement_steps;
     r.stats.xnorm = r.x.norm();
-    return r;
+    return std::nullopt;
   }
 
   // Factorises K = s G + d I (dpotrf) unless the last call already did for this damping value.
@@ -151,7 +181,7 @@ class WoodburySolver {
     lapack::potrs_lower(k_, u_);
     factor_->multiply_transpose(u_, out);
     if (!out.allFinite()) return false;
-    out = (b - options_.scale * out) / damping;
+    out = (b - options_.scale * out) / damping;  // elementwise: no temporary
     return true;
   }
 
@@ -163,13 +193,15 @@ class WoodburySolver {
     residual = b - options_.scale * residual - damping * x;
   }
 
+  WoodburyWorkspace own_;  // first: the references below may point into it
   const Factor* factor_;
   WoodburyOptions options_;
-  Matrix gram_;
+  WoodburyWorkspace* ws_;
+  Matrix& gram_;
   bool gram_finite_ = true;
-  Matrix k_;  // the Cholesky factor of s G + d I in its lower triangle
+  Matrix& k_;  // the Cholesky factor of s G + d I in its lower triangle
   std::optional<double> factored_damping_;
-  Vector u_;
+  Vector& u_;
 };
 
 /// One-shot form: forms the Gram matrix, factorises and solves once.
