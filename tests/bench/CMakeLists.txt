@@ -23,3 +23,4 @@ endif()
 add_dependencies(bench_refused_inputs_keep_outputs bench_inversion ngdqn analyze)
 # Corrupts checkpoints field by field (test_support/checkpoint_layout.hpp reads them).
 target_link_libraries(bench_refused_inputs_keep_outputs PRIVATE fisherkit::agent)
+add_dependencies(bench_update_cost ngdqn)
