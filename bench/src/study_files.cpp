@@ -1,5 +1,7 @@
 #include "fisherkit/bench/study_files.hpp"
 
+#include "fisherkit/bench/inversion_study.hpp"
+
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -36,22 +38,30 @@ StudyFiles::StudyFiles(const std::filesystem::path& folder) {
 void StudyFiles::write(const UpdateReport& r) {
   for (const MethodMetrics& m : r.methods) {
     const std::string_view name = to_string(m.method);
-    std::fprintf(per_update_.get(), "%lld,%d,%.*s,%.17g,%.17g,%.17g,%d,%lld,%.17g,%.17g\n",
+    char krylov[64];
+    if (m.krylov) {
+      std::snprintf(krylov, sizeof krylov, "%.17g,%d", m.krylov->rtol, m.krylov->maxit);
+    } else {
+      std::snprintf(krylov, sizeof krylov, "nan,nan");
+    }
+    std::fprintf(per_update_.get(),
+                 "%lld,%d,%.*s,%.17g,%.17g,%.17g,%d,%lld,%.17g,%.17g,%s,%s,%.17g\n",
                  static_cast<long long>(r.update), r.episode, static_cast<int>(name.size()),
                  name.data(), m.step_norm, m.angle_to_exact, m.relative_residual, m.iterations,
-                 static_cast<long long>(m.operator_applications), m.seconds,
-                 m.angle_to_cross_check);
+                 static_cast<long long>(m.operator_applications), m.seconds, m.angle_to_cross_check,
+                 setting_label(m.setting).c_str(), krylov, m.damping);
   }
   check(per_update_.get(), "per_update.csv");
-  const EigenMetrics& e = r.eigen;
-  std::fprintf(eigen_.get(),
-               "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%lld,%lld,%.17g,%.17g,%.17g\n",
-               static_cast<long long>(r.update), e.damping, e.lambda_max_exact, e.lambda_max_power,
-               e.lambda_max_lanczos, e.lambda_max_paper,
-               static_cast<long long>(e.power_operator_applications),
-               static_cast<long long>(e.lanczos_operator_applications),
-               static_cast<long long>(e.paper_operator_applications), e.exact_step_norm,
-               e.lambda_max_cross_check, e.cross_check_step_difference);
+  for (const EigenMetrics& e : r.eigen) {
+    std::fprintf(eigen_.get(),
+                 "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%lld,%lld,%lld,%.17g,%.17g,%.17g\n",
+                 static_cast<long long>(r.update), e.damping, e.lambda_max_exact,
+                 e.lambda_max_power, e.lambda_max_lanczos, e.lambda_max_paper,
+                 static_cast<long long>(e.power_operator_applications),
+                 static_cast<long long>(e.lanczos_operator_applications),
+                 static_cast<long long>(e.paper_operator_applications), e.exact_step_norm,
+                 e.lambda_max_cross_check, e.cross_check_step_difference);
+  }
   check(eigen_.get(), "eigen.csv");
   ++rows_;
 }

@@ -4,7 +4,9 @@
 // (F + d I) x = g with every method against the exact reference step; or it does the same on a
 // recorded run (--replay FILE.h5). --env runs it on the preset's network for another of the
 // paper's environments (Acrobot-v1's 6-64-64-3, LunarLander-v2's 8-256-128-4), with that
-// environment's default episodes and --every. Writes per_update.csv, eigen.csv, run.json,
+// environment's default episodes and --every. --damping, --solver-rtol and --maxit take lists:
+// every combination (a setting) is compared on the same systems, and a live run steps with the
+// first of each. Writes per_update.csv, eigen.csv, run.json,
 // fisher.h5 (live runs) and, through the analysis library, summary.json, summary.md and the
 // figures.
 //
@@ -45,9 +47,11 @@ struct Cli {
   std::optional<int> episodes;
   std::optional<std::string> env;
   std::optional<std::string> stepper;
-  std::optional<double> damping;
-  std::optional<double> solver_rtol;
-  std::optional<int> maxit;
+  // The compared settings' axes, as given (comma-separated lists, parsed into `lists`).
+  std::optional<std::string> damping;
+  std::optional<std::string> solver_rtol;
+  std::optional<std::string> maxit;
+  bench::RunSettings lists;
   std::optional<std::uint64_t> seed;
   std::string out = "results/inversion";
   std::string replay;
@@ -102,6 +106,28 @@ CLI::Validator in_range(const solvers::Interval& range) {
       range.describe());
 }
 
+/// A CLI11 check of a list setting by the settings table (bench::set_list_setting).
+CLI::Validator list_of(std::string_view name) {
+  return CLI::Validator(
+      [name](std::string& text) -> std::string {
+        bench::RunSettings scratch;
+        try {
+          bench::set_list_setting(scratch, name, text);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return "";
+      },
+      "LIST");
+}
+
+// The lists given on the command line, else `recorded` (a run.json, the preset's values).
+void list_settings(const Cli& cli, const bench::RunSettings& recorded, bench::RunSettings& s) {
+  s.damping = cli.damping ? cli.lists.damping : recorded.damping;
+  s.solver_rtol = cli.solver_rtol ? cli.lists.solver_rtol : recorded.solver_rtol;
+  s.maxit = cli.maxit ? cli.lists.maxit : recorded.maxit;
+}
+
 /// Bad options or input: reported with exit status 2 before anything is written.
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -111,11 +137,13 @@ std::string status_line(const bench::UpdateReport& r) {
   char text[160];
   double cg_angle = std::nan(""), qlp_angle = std::nan("");
   for (const auto& m : r.methods) {
+    if (m.setting != 0) continue;
     if (m.method->name == "cg") cg_angle = m.angle_to_exact;
     if (m.method->name == "minres-qlp") qlp_angle = m.angle_to_exact;
   }
   std::snprintf(text, sizeof text, "update %lld  angle cg %.2e qlp %.2e  lmax %.1f",
-                static_cast<long long>(r.update), cg_angle, qlp_angle, r.eigen.lambda_max_exact);
+                static_cast<long long>(r.update), cg_angle, qlp_angle,
+                r.eigen.empty() ? std::nan("") : r.eigen.front().lambda_max_exact);
   return text;
 }
 
@@ -149,9 +177,10 @@ agent::Config live_config(const Cli& cli) {
   agent::Config c = agent::make_preset("ngdqn-cg", env);
   c.episodes = cli.episodes.value_or(study_defaults(env).episodes);
   if (cli.stepper) c.solver = *cli.stepper;
-  if (cli.damping) c.damping = *cli.damping;
-  if (cli.solver_rtol) c.solver_rtol = *cli.solver_rtol;
-  if (cli.maxit) c.solver_maxit = *cli.maxit;
+  // The agent steps with the first setting of the lists.
+  if (cli.damping) c.damping = cli.lists.damping.front();
+  if (cli.solver_rtol) c.solver_rtol = cli.lists.solver_rtol.front();
+  if (cli.maxit) c.solver_maxit = cli.lists.maxit.front();
   if (cli.seed) c.seed = *cli.seed;
   agent::validate(c);
   return c;
@@ -164,9 +193,11 @@ bench::RunSettings settings_of(const agent::Config& c, const Cli& cli, const fis
   s.env = c.env;
   s.episodes = c.episodes;
   s.stepper = c.solver;
-  s.damping = c.damping;
-  s.solver_rtol = c.solver_rtol;
-  s.maxit = c.solver_maxit;
+  bench::RunSettings agent;
+  agent.damping = {c.damping};
+  agent.solver_rtol = {c.solver_rtol};
+  agent.maxit = {c.solver_maxit};
+  list_settings(cli, agent, s);
   s.seed = c.seed;
   s.every = cli.every.value_or(study_defaults(c.env).every);
   s.layers = net.spec().layers;
@@ -266,9 +297,10 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   settings.env = h.env;
   settings.layers = h.spec.layers;
   settings.activation = std::string(fisher::to_string(h.spec.activation));
-  settings.solver_rtol =
-      cli.solver_rtol.value_or(recorded ? recorded->solver_rtol : preset.solver_rtol);
-  settings.maxit = cli.maxit.value_or(recorded ? recorded->maxit : preset.solver_maxit);
+  bench::RunSettings fallback;  // the log's damping is set below
+  fallback.solver_rtol = {preset.solver_rtol};
+  fallback.maxit = {preset.solver_maxit};
+  list_settings(cli, recorded ? *recorded : fallback, settings);
   settings.seed = cli.seed.value_or(recorded ? recorded->seed : h.seed);
   // The log holds the compared updates only: a replay compares all of them unless told otherwise.
   settings.every = cli.every.value_or(1);
@@ -280,12 +312,14 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   if (reader->count() > 0) {
     const fisher::Snapshot first = reader->read(0);
     const fisher::Snapshot last = reader->read(reader->count() - 1);
-    settings.damping = first.damping;
+    if (!cli.damping && !recorded) settings.damping = {first.damping};
     settings.stepper = first.solve ? first.solve->solver : std::string("unknown");
     settings.episodes = static_cast<int>(last.episode + 1);
     if (settings.batch_size == 0) settings.batch_size = static_cast<int>(first.states.rows());
   }
-  const bench::StudyOptions options = bench::study_options(settings);
+  bench::StudyOptions options = bench::study_options(settings);
+  // Without a list, a log without its run.json is compared at each snapshot's own d.
+  if (!cli.damping && !recorded) options.axes.damping.clear();
   const std::int64_t count = reader->count();
   const Eigen::Index batch = count > 0 ? reader->read(0).states.rows() : settings.batch_size;
   plan = bench::plan_study(options, reader->network().num_params(),
@@ -340,13 +374,19 @@ int main(int argc, char** argv) {
   auto* stepper =
       app.add_option("--stepper", cli.stepper,
                      "Solver that steps the agent (default cg): " + solvers::method_list());
-  auto* damping = app.add_option("--damping", cli.damping, "Fixed damping d (default: preset's, 6)")
-                      ->check(CLI::PositiveNumber);
+  // The compared settings: every combination of the three lists; the agent steps with the first.
+  const std::string lists_doc =
+      "; a comma-separated list compares every combination of --damping, --solver-rtol and "
+      "--maxit on the same systems (the agent steps with the first of each)";
+  app.add_option("--damping", cli.damping, "Fixed damping d (default: preset's, 6)" + lists_doc)
+      ->check(list_of("damping"));
   app.add_option("--solver-rtol", cli.solver_rtol,
-                 "Relative tolerance of the Krylov solvers, live and compared (default 1e-4)")
-      ->check(in_range(solvers::KrylovSettings::rtol_range));
-  app.add_option("--maxit", cli.maxit, "Iteration cap of the Krylov solvers (default 50)")
-      ->check(CLI::PositiveNumber);
+                 "Relative tolerance of the Krylov solvers, live and compared, " +
+                     solvers::KrylovSettings::rtol_range.describe() + " (default 1e-4)" + lists_doc)
+      ->check(list_of("solver_rtol"));
+  app.add_option("--maxit", cli.maxit,
+                 "Iteration cap of the Krylov solvers (default 50)" + lists_doc)
+      ->check(list_of("maxit"));
   app.add_option("--seed", cli.seed,
                  "Seed of the run and the estimators' start vectors (default 0)");
   app.add_option("--out", cli.out, "Output folder (default results/inversion)");
@@ -386,7 +426,7 @@ int main(int argc, char** argv) {
                  "For every method, live and compared (recorded in run.json): " +
                      std::string(solvers::BlasSettings::threads_doc))
       ->check(in_range(solvers::BlasSettings::threads_range));
-  for (auto* o : {episodes, env, stepper, damping}) replay->excludes(o);
+  for (auto* o : {episodes, env, stepper}) replay->excludes(o);
 
   try {
     app.parse(argc, argv);
@@ -396,6 +436,10 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Checked by list_of at parsing: these cannot throw.
+  if (cli.damping) bench::set_list_setting(cli.lists, "damping", *cli.damping);
+  if (cli.solver_rtol) bench::set_list_setting(cli.lists, "solver_rtol", *cli.solver_rtol);
+  if (cli.maxit) bench::set_list_setting(cli.lists, "maxit", *cli.maxit);
   if (cli.threads) solvers::set_blas_threads(*cli.threads);
   const fs::path out(cli.out);
   const auto start = std::chrono::steady_clock::now();

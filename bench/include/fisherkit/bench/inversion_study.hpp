@@ -21,6 +21,12 @@
 // includes it), the layer-wise Gram J Jᵀ (Woodbury). The reference, the residuals and the
 // eigenvalue estimates are computed outside the timed region.
 //
+// Settings as axes: the study compares every combination (a *setting*) of lists of Krylov
+// tolerances, iteration caps and dampings on the same (F, g). A Krylov method runs once per
+// setting; an exact method or K-FAC depends on the damping alone and runs once per damping, under
+// the first setting of that damping. The reference step depends on d and is computed once per
+// damping; λmax of the undamped F does not, and is estimated once per update.
+//
 // λmax estimators, all on the undamped F: power iteration and Lanczos on the matrix-free Fisher
 // operator; the paper's Appendix C ascent, which needs thousands of products, on F in its
 // eigenbasis diag(λ) — orthogonally similar to F, so the same estimate and the same count of
@@ -34,14 +40,46 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace fisherkit::bench {
 
-struct StudyOptions {
-  /// Tolerance and cap of the Krylov methods in the comparison: the agent's solver_rtol and
-  /// solver_maxit, so that the comparison's step of the stepping method is the step the agent took.
+/// The lists whose Cartesian product the study compares. The first of each is the agent's, so
+/// that setting 0's step of the stepping method is the step the agent took.
+struct SettingAxes {
+  std::vector<double> rtol = {solvers::KrylovSettings{}.rtol};
+  std::vector<int> maxit = {solvers::KrylovSettings{}.maxit};
+  /// Empty: each system's own d (a replay of a log without its run.json).
+  std::vector<double> damping;
+};
+
+/// One combination: setting k is labelled "s<k>" in per_update.csv. Settings are numbered with
+/// the damping outermost, then the tolerance, then the cap, so setting 0 holds the first of each
+/// list and the settings of one damping are consecutive.
+struct StudySetting {
+  int index = 0;
   solvers::KrylovSettings krylov;
+  double damping = 0;  ///< NaN: the system's own d
+  int damping_index = 0;
+  /// The first setting of its damping: the one under which the methods that do not read rtol
+  /// and maxit (exact, K-FAC) run.
+  bool first_of_damping = true;
+};
+
+/// The settings in their order (see StudySetting).
+std::vector<StudySetting> study_settings(const SettingAxes& axes);
+
+/// "s0", "s1", …
+std::string setting_label(int index);
+
+/// Throws std::invalid_argument naming the first bad list: empty (rtol, maxit), an element out of
+/// its range, or an element given twice.
+void validate(const SettingAxes& axes);
+
+struct StudyOptions {
+  /// The compared settings.
+  SettingAxes axes;
   /// Power iteration stops when the eigen-residual ‖F v − θ v‖ ≤ power_tolerance · θ (the
   /// Rayleigh quotient θ is then far more accurate, ~ ‖r‖² / gap), or after power_maxit products.
   double power_tolerance = 1e-4;
@@ -84,13 +122,15 @@ class InversionStudy {
   InversionStudy(InversionStudy&&) noexcept;
   InversionStudy& operator=(InversionStudy&&) noexcept;
 
-  /// Solves the system with every method its plan runs at this comparison and measures it. A
+  /// Solves the system with every method its plan runs at this comparison, under every setting
+  /// that affects the method (see StudySetting), and measures it. A
   /// method that fails numerically keeps its row (NaN step metrics), as does every method when
   /// the reference fails; misuse (shapes, d ≤ 0, a network or batch size other than the first
   /// comparison's) throws std::invalid_argument.
   UpdateReport compare(const FisherSystem& system);
 
   const StudyOptions& options() const { return options_; }
+  const std::vector<StudySetting>& settings() const { return settings_; }
   /// The plan for the first comparison's p and m (plan_study; empty before it).
   const StudyPlan& plan() const;
   /// Comparisons made so far.
@@ -99,6 +139,7 @@ class InversionStudy {
  private:
   struct State;  // per-run state reused across updates (CHOLMOD's symbolic analysis)
   StudyOptions options_;
+  std::vector<StudySetting> settings_;
   std::unique_ptr<State> state_;
 };
 

@@ -2,6 +2,11 @@
 // run.json: the settings of one inversion study and where it ran (read by the analysis library,
 // and by a replay of the run's log). The settings are one table (RunSettings::fields()) that
 // writing and reading share; the rest of the file describes the machine and the run's totals.
+//
+// damping, solver_rtol and maxit are lists, the axes of the compared settings
+// (inversion_study.hpp): the study compares every combination, and a live run steps with the first
+// of each. run.json writes them as JSON arrays and the table of their combinations under
+// "settings"; a run.json from before the lists, with a number for each, reads as one-element lists.
 
 #include "fisherkit/bench/inversion_study.hpp"
 
@@ -25,9 +30,9 @@ struct RunSettings {
   std::string env = "CartPole-v0";
   int episodes = 100;
   std::string stepper = "cg";
-  double damping = 6;
-  double solver_rtol = 1e-4;
-  int maxit = 50;
+  std::vector<double> damping = {6};
+  std::vector<double> solver_rtol = {solvers::KrylovSettings{}.rtol};
+  std::vector<int> maxit = {solvers::KrylovSettings{}.maxit};
   std::uint64_t seed = 0;
   int every = 1;
   std::string replay;
@@ -53,7 +58,8 @@ struct RunSettings {
         field("env", &R::env, "environment id"),
         field("episodes", &R::episodes, at_least(1), "training episodes (replay: of the log)"),
         field("stepper", &R::stepper, "the solve method that stepped the agent"),
-        field("damping", &R::damping, greater_than(0), "damping d of the compared systems"),
+        field("damping", &R::damping, greater_than(0),
+              "dampings d of the compared systems (a live run steps with the first)"),
         field("solver_rtol", &R::solver_rtol, K::rtol_range, K::rtol_doc),
         field("maxit", &R::maxit, K::maxit_range, K::maxit_doc),
         field("seed", &R::seed, "run seed; also seeds the eigenvalue estimators' start vectors"),
@@ -78,20 +84,33 @@ struct RunSettings {
   }
 };
 
-/// The study options of the settings: Krylov settings, seed, cross-check and dense budget.
+/// The list-valued settings (the axes of the compared settings).
+inline constexpr std::string_view list_settings[] = {"damping", "solver_rtol", "maxit"};
+
+/// Sets the list-valued setting `name` (one of list_settings) from comma-separated text such as
+/// "1e-1,1e-2,1e-4": every element a number of the field's type within the field's range
+/// (RunSettings::fields()), none empty, none twice. Throws std::invalid_argument naming the
+/// offending element otherwise ("element 'x' of '1e-2,x' is not a number").
+void set_list_setting(RunSettings& settings, std::string_view name, const std::string& text);
+
+/// The study options of the settings: the compared settings' axes, seed, cross-check and dense
+/// budget.
 StudyOptions study_options(const RunSettings& settings);
 
-/// The settings plus cpu_model, git_revision, library_versions, build (fisher::build_json: native
-/// or portable, the instruction set, the tanh), the plan (method_schedule: each
-/// method's schedule, every and reason; cross_check: enabled and reason) and the run's totals
-/// (updates compared, wall_seconds; null while the run is going).
+/// The settings plus the table of compared settings ("settings": label, rtol, maxit, damping of
+/// each combination, in the order of study_settings), cpu_model, git_revision, library_versions,
+/// build (fisher::build_json: native or portable, the instruction set, the tanh), the plan
+/// (method_schedule: each method's schedule, every and reason; cross_check: enabled and reason) and
+/// the run's totals (updates compared, wall_seconds; null while the run is going).
 nlohmann::ordered_json run_json(const RunSettings& settings, const StudyPlan& plan,
                                 std::optional<std::int64_t> updates,
                                 std::optional<double> wall_seconds);
 
 /// Reads the settings back from a run.json: every setting must be present with its type and in
 /// its range ("replay" only in replay mode), and every other key must be one run_json writes.
-/// The budget settings, which runs before them did not write, take their defaults when absent.
+/// The budget settings, which runs before them did not write, take their defaults when absent; a
+/// list setting given as a number (runs before the lists) reads as a one-element list. The lists
+/// must be non-empty and without repeats.
 /// Throws std::invalid_argument naming the key otherwise.
 RunSettings run_settings_from_json(const nlohmann::json& j);
 

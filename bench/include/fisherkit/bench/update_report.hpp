@@ -1,11 +1,13 @@
 #pragma once
-// What the study measures at one update: one row per method, one row of eigenvalue estimates.
+// What the study measures at one update: one row per (method, setting), one row of eigenvalue
+// estimates per damping.
 
 #include "fisherkit/bench/method.hpp"
 
 #include <fisherkit/solvers/solve_result.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,9 +25,16 @@ struct MethodMetrics {
   double seconds = 0;  ///< wall time of the solve including what the method builds
   /// Radians between x and the p × p eigendecomposition's step; NaN without the cross-check.
   double angle_to_cross_check = 0;
+  /// The setting (StudySetting::index) the row was solved under; its tolerance and cap are set
+  /// for the Krylov methods only (the others do not read them), its damping for every method.
+  int setting = 0;
+  std::optional<solvers::KrylovSettings> krylov;
+  double damping = 0;
 };
 
-/// The largest eigenvalue of the undamped F by each estimator (a row of eigen.csv).
+/// The largest eigenvalue of the undamped F by each estimator and the reference step at one
+/// damping (a row of eigen.csv). The estimates do not depend on d: made once per update, they
+/// repeat in the rows of its other dampings.
 struct EigenMetrics {
   double damping = 0;
   double lambda_max_exact = 0;    ///< s μmax from the eigendecomposition of the Gram J Jᵀ
@@ -46,7 +55,8 @@ struct UpdateReport {
   std::int64_t update = 0;
   int episode = 0;
   std::vector<MethodMetrics> methods;
-  EigenMetrics eigen;
+  /// One per damping, in the order of the damping list.
+  std::vector<EigenMetrics> eigen;
 };
 
 }  // namespace fisherkit::bench
