@@ -182,12 +182,242 @@ std::string estimator_script(std::size_t updates) {
   return s;
 }
 
+// --- the settings as axes ---------------------------------------------------------------------
+
+struct Band {
+  double median, q1, q3;
+};
+Band band(const std::vector<double>& v) {
+  const Summary s = describe(v);
+  return {s.median, s.q1, s.q3};
+}
+// Appends " median q1 q3" (by +=: GCC 12 warns wrongly about " " + a temporary, -Wrestrict).
+void append(std::string& line, const Band& b) {
+  for (double v : {b.median, b.q1, b.q3}) {
+    line += ' ';
+    line += format_plot_value(v);
+  }
+}
+
+// Methods that ran under more than one setting read rtol and maxit; the others are one point.
+std::vector<std::string> krylov_methods(const InversionData& data) {
+  std::vector<std::string> out;
+  for (const auto& m : data.methods())
+    if (is_krylov_method(m)) out.push_back(m);
+  return out;
+}
+
+// One gnuplot data block per method (index i is methods()[i]), one line per setting of the first
+// damping, ordered by median operator applications: medians and quartiles over the updates.
+std::string accuracy_cost_data(const InversionData& data, const std::vector<SettingInfo>& settings,
+                               double damping) {
+  std::map<std::pair<std::int64_t, double>, double> exact_norm;
+  for (const auto& e : data.eigen) exact_norm[{e.update, e.damping}] = e.exact_step_norm;
+  std::string out;
+  for (const auto& method : data.methods()) {
+    out += "# " + method +
+           ": setting rtol maxit ops ops_q1 ops_q3 seconds seconds_q1 seconds_q3 angle angle_q1 "
+           "angle_q3 ratio ratio_q1 ratio_q3\n";
+    std::vector<std::pair<double, std::string>> lines;
+    for (const SettingInfo& setting : settings) {
+      if (setting.damping != damping) continue;
+      std::vector<double> ops, seconds, angle, ratio;
+      for (const auto& r : data.per_update) {
+        if (r.method != method || r.setting != setting.label) continue;
+        ops.push_back(positive_or_nan(r.operator_applications));
+        seconds.push_back(positive_or_nan(r.seconds));
+        angle.push_back(floored(r.angle_to_exact));
+        const auto e = exact_norm.find({r.update, r.damping});
+        ratio.push_back(e != exact_norm.end() && e->second > 0 ? r.step_norm / e->second
+                                                               : std::nan(""));
+      }
+      if (angle.empty()) continue;
+      const Band o = band(ops), t = band(seconds), a = band(angle), q = band(ratio);
+      std::string line = setting.label + " " + format_plot_value(setting.rtol) + " " +
+                         format_plot_value(setting.maxit);
+      for (const Band& b : {o, t, a, q}) append(line, b);
+      lines.emplace_back(std::isfinite(o.median) ? o.median : t.median, line + "\n");
+    }
+    std::stable_sort(lines.begin(), lines.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [key, line] : lines) out += line;
+    // An empty block would end the file early for gnuplot's index; NaN rows plot nothing.
+    if (lines.empty()) out += "none NaN NaN NaN NaN NaN NaN NaN NaN NaN NaN NaN NaN NaN NaN\n";
+    out += "\n\n";
+  }
+  return out;
+}
+
+std::string accuracy_cost_script(const InversionData& data, double damping) {
+  const auto methods = data.methods();
+  std::string title =
+      "Accuracy against cost, one curve per method through its settings at d = " +
+      format_short(damping) + " (medians over " +
+      std::to_string(data.eigen.size() / std::max<std::size_t>(1, data.dampings().size())) +
+      " updates, bars: IQR)";
+  std::string s;
+  s += "  set datafile missing NaN\n";
+  s += "  set multiplot layout 2,2 title " + gnuplot_string(title + "\n") + " font \",14\"\n";
+  s += "  set grid\n  set logscale x\n  set format x \"10^{%L}\"\n";
+  s += "  set key outside top center horizontal samplen 2 font \",10\"\n";
+  // Columns: 4-6 ops, 7-9 seconds, 10-12 angle, 13-15 ratio.
+  const auto panel = [&](const std::string& panel_title, const std::string& xlabel, int xcol,
+                         const std::string& ylabel, int ycol, bool log_y) {
+    s += "  set title " + gnuplot_string(panel_title) + "\n";
+    s += "  set xlabel " + gnuplot_string(xlabel) + "\n  set ylabel " + gnuplot_string(ylabel) +
+         "\n";
+    s += log_y ? "  set logscale y\n  set format y \"10^{%L}\"\n"
+               : "  unset logscale y\n  set format y \"%g\"\n";
+    const std::string x = std::to_string(xcol), y = std::to_string(ycol);
+    const std::string using_bars = x + ":" + y + ":" + std::to_string(xcol + 1) + ":" +
+                                   std::to_string(xcol + 2) + ":" + std::to_string(ycol + 1) + ":" +
+                                   std::to_string(ycol + 2);
+    s += "  plot \\\n";
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+      const std::string idx = std::to_string(i);
+      s += "    'accuracy_cost.dat' index " + idx + " using " + using_bars +
+           " with xyerrorbars pt 7 ps 0.6 lc rgb " + solid(i) + " notitle, \\\n";
+      s += "    'accuracy_cost.dat' index " + idx + " using " + x + ":" + y +
+           " with lines lw 2 lc rgb " + solid(i) + " title " + gnuplot_string(methods[i]) +
+           (i + 1 < methods.size() ? ", \\\n" : "\n");
+    }
+  };
+  const std::string angle = "angle to the exact step (rad; 0 drawn at 1e-17)";
+  const std::string ratio = "||x|| / ||x*||";
+  panel("(a) angle against operator applications (methods that apply F)",
+        "operator applications F·v per solve", 4, angle, 10, true);
+  panel("(b) angle against time", "seconds per solve", 7, angle, 10, true);
+  panel("(c) step-norm ratio against operator applications", "operator applications F·v per solve",
+        4, ratio, 13, false);
+  panel("(d) step-norm ratio against time", "seconds per solve", 7, ratio, 13, false);
+  s += "  unset multiplot\n";
+  return s;
+}
+
+// One block per Krylov method, then one for the exact step: a line per damping with that
+// damping's median d / λmax (and quartiles) and the method's medians and quartiles at the first
+// tolerance and cap of the damping.
+std::string damping_data(const InversionData& data, const std::vector<SettingInfo>& settings,
+                         const std::vector<double>& dampings) {
+  std::map<double, std::vector<double>> ratio, exact;
+  for (const auto& e : data.eigen) {
+    ratio[e.damping].push_back(e.lambda_max_exact > 0 ? e.damping / e.lambda_max_exact
+                                                      : std::nan(""));
+    exact[e.damping].push_back(e.exact_step_norm);
+  }
+  std::vector<double> sorted = dampings;
+  std::sort(sorted.begin(), sorted.end());
+  const auto first_of = [&](double d) -> const SettingInfo* {
+    for (const SettingInfo& s : settings)
+      if (s.damping == d) return &s;  // settings are ordered: the first at d has rtol[0], maxit[0]
+    return nullptr;
+  };
+  const auto prefix = [&](double d) {
+    const Band r = band(ratio[d]);
+    return format_plot_value(d) + " " + format_plot_value(r.median) + " " +
+           format_plot_value(r.q1) + " " + format_plot_value(r.q3);
+  };
+  std::string out;
+  for (const auto& method : krylov_methods(data)) {
+    out += "# " + method +
+           ": d ratio ratio_q1 ratio_q3 angle angle_q1 angle_q3 iterations iterations_q1 "
+           "iterations_q3 norm norm_q1 norm_q3\n";
+    for (double d : sorted) {
+      const SettingInfo* setting = first_of(d);
+      std::vector<double> angle, iterations, norm;
+      for (const auto& r : data.per_update) {
+        if (r.method != method || setting == nullptr || r.setting != setting->label) continue;
+        angle.push_back(floored(r.angle_to_exact));
+        iterations.push_back(r.iterations);
+        norm.push_back(r.step_norm);
+      }
+      std::string line = prefix(d);
+      for (const Band& b : {band(angle), band(iterations), band(norm)}) append(line, b);
+      out += line + "\n";
+    }
+    out += "\n\n";
+  }
+  out += "# exact step: d ratio ratio_q1 ratio_q3 NaN NaN NaN NaN NaN NaN norm norm_q1 norm_q3\n";
+  for (double d : sorted) {
+    const Band n = band(exact[d]);
+    out += prefix(d) + " NaN NaN NaN NaN NaN NaN " + format_plot_value(n.median) + " " +
+           format_plot_value(n.q1) + " " + format_plot_value(n.q3) + "\n";
+  }
+  return out;
+}
+
+std::string damping_script(const InversionData& data) {
+  const auto methods = krylov_methods(data);
+  const auto all = data.methods();
+  const auto colour = [&](const std::string& m) {
+    return solid(static_cast<std::size_t>(std::find(all.begin(), all.end(), m) - all.begin()));
+  };
+  const auto settings = data.settings();
+  std::string krylov = "the first tolerance and cap";
+  if (!settings.empty() && std::isfinite(settings.front().rtol)) {
+    krylov = "rtol " + format_short(settings.front().rtol) + ", maxit " +
+             format_short(settings.front().maxit);
+  }
+  std::string s;
+  s += "  set datafile missing NaN\n";
+  s += "  set multiplot layout 1,3 title " +
+       gnuplot_string("The Krylov methods against the damping (" + krylov +
+                      "; medians over the updates, bars: IQR; x: each damping's median d / "
+                      "λ_{max})\n") +
+       " font \",14\"\n";
+  s += "  set grid\n  set logscale x\n  set format x \"10^{%L}\"\n  set xlabel \"d / "
+       "λ_{max}\"\n";
+  s += "  set key outside top center horizontal samplen 2 font \",10\"\n";
+  // Columns: 2 ratio, 5-7 angle, 8-10 iterations, 11-13 norm.
+  const auto panel = [&](const std::string& title, const std::string& ylabel, int ycol, bool log_y,
+                         bool with_exact) {
+    s += "  set title " + gnuplot_string(title) + "\n  set ylabel " + gnuplot_string(ylabel) + "\n";
+    s += log_y ? "  set logscale y\n  set format y \"10^{%L}\"\n"
+               : "  unset logscale y\n  set format y \"%g\"\n";
+    const std::string y = std::to_string(ycol);
+    const std::string bars =
+        "2:" + y + ":" + std::to_string(ycol + 1) + ":" + std::to_string(ycol + 2);
+    s += "  plot \\\n";
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+      const std::string idx = std::to_string(i);
+      s += "    'damping.dat' index " + idx + " using " + bars +
+           " with yerrorbars pt 7 ps 0.6 lc rgb " + colour(methods[i]) + " notitle, \\\n";
+      s += "    'damping.dat' index " + idx + " using 2:" + y + " with lines lw 2 lc rgb " +
+           colour(methods[i]) + " title " + gnuplot_string(methods[i]) + ", \\\n";
+    }
+    if (with_exact) {
+      const std::string idx = std::to_string(methods.size());
+      s += "    'damping.dat' index " + idx + " using 2:" + y +
+           " with linespoints lw 2 dt 2 pt 6 lc rgb \"black\" title \"exact ||x*||\", \\\n";
+    }
+    s.erase(s.size() - 4);
+    s += "\n";
+  };
+  panel("(a) angle to the exact step", "angle (rad; 0 drawn at 1e-17)", 5, true, false);
+  panel("(b) iterations", "iterations", 8, false, false);
+  panel("(c) step norm", "||x||", 11, true, true);
+  s += "  unset multiplot\n";
+  return s;
+}
+
 }  // namespace
 
-std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& data,
+std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& all,
                                                           const std::filesystem::path& out_dir,
                                                           const GnuplotOptions& gnuplot,
                                                           std::size_t window) {
+  // The figures against the update show the first setting and its damping (the agent's).
+  const auto settings = all.settings();
+  const auto dampings = all.dampings();
+  InversionData data;
+  data.folder = all.folder;
+  data.run = all.run;
+  data.has_cross_check = all.has_cross_check;
+  const std::string first_setting = settings.empty() ? std::string("s0") : settings.front().label;
+  for (const auto& r : all.per_update)
+    if (r.setting == first_setting) data.per_update.push_back(r);
+  for (const auto& r : all.eigen)
+    if (!dampings.empty() && r.damping == dampings.front()) data.eigen.push_back(r);
   const auto methods = data.methods();
   std::set<std::int64_t> update_set;
   for (const auto& r : data.per_update) update_set.insert(r.update);
@@ -260,6 +490,21 @@ std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& d
   run_gnuplot(out_dir / "lambda_max_estimators.gp", gnuplot.executable);
   written.push_back(out_dir / "lambda_max_estimators.png");
   written.push_back(out_dir / "lambda_max_estimators.svg");
+  if (settings.size() > 1) {
+    write("accuracy_cost.dat", accuracy_cost_data(all, settings, dampings.front()));
+    write("accuracy_cost.gp",
+          wrap_png_and_svg("accuracy_cost", accuracy_cost_script(all, dampings.front()), gnuplot));
+    run_gnuplot(out_dir / "accuracy_cost.gp", gnuplot.executable);
+    written.push_back(out_dir / "accuracy_cost.png");
+    written.push_back(out_dir / "accuracy_cost.svg");
+  }
+  if (dampings.size() > 1) {
+    write("damping.dat", damping_data(all, settings, dampings));
+    write("damping.gp", wrap_png_and_svg("damping", damping_script(all), gnuplot));
+    run_gnuplot(out_dir / "damping.gp", gnuplot.executable);
+    written.push_back(out_dir / "damping.png");
+    written.push_back(out_dir / "damping.svg");
+  }
   return written;
 }
 

@@ -25,13 +25,51 @@ std::string percent(const Json& value) {
 void flatten(const Json& j, const std::string& prefix, std::string& out) {
   if (j.is_object()) {
     for (const auto& [key, value] : j.items()) {
-      // The plan gets its own section below the methods' table.
-      if (prefix.empty() && (key == "method_schedule" || key == "cross_check")) continue;
+      // The plan and the settings table get their own sections below the methods' table.
+      if (prefix.empty() && (key == "method_schedule" || key == "cross_check" || key == "settings"))
+        continue;
       flatten(value, prefix.empty() ? key : prefix + "." + key, out);
     }
     return;
   }
   out += "- `" + prefix + "`: " + (j.is_string() ? j.get<std::string>() : j.dump()) + "\n";
+}
+
+std::string number_text(const Json& v) {
+  return v.is_number() ? format_short(v.get<double>()) : "–";
+}
+
+// One row per (setting, method): the compared settings side by side.
+std::string settings_section(const Json& summary) {
+  std::string md =
+      "\n### Per setting\n\n" + std::to_string(summary["settings"].size()) +
+      " settings, every combination of the lists, compared on the same systems; the table above "
+      "is the first (s0). Methods that do not read rtol and maxit (exact, K-FAC) ran once per "
+      "damping, under its first setting. Each cell: median [Q1, Q3] over the updates.\n\n";
+  md += "| Setting | rtol | maxit | d | d / λmax |\n|---|---|---|---|---|\n";
+  for (const auto& t : summary["settings"]) {
+    md += "| " + t["setting"].get<std::string>() + " | " + number_text(t["rtol"]) + " | " +
+          number_text(t["maxit"]) + " | " + number_text(t["damping"]) + " | " +
+          cell(t["damping_over_lambda_max"]) + " |\n";
+  }
+  md +=
+      "\n| Setting | Method | angle to exact (rad) | step / exact step | iterations | operator "
+      "applications | time per solve (ms) |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& [label, per] : summary["by_setting"].items()) {
+    for (const auto& [method, m] : per.items()) {
+      md += "| " + label + " | " + method + " | " + cell(m["angle_to_exact"]) + " | " +
+            cell(m["step_norm_ratio_to_exact"]) + " | " + cell(m["iterations"]) + " | " +
+            cell(m["operator_applications"]) + " | " + cell(m["seconds"], 1e3) + " |\n";
+    }
+  }
+  if (summary.contains("by_damping")) {
+    md += "\n| d | exact step norm ‖x*‖ | d / λmax |\n|---|---|---|\n";
+    for (const auto& b : summary["by_damping"]) {
+      md += "| " + number_text(b["damping"]) + " | " + cell(b["exact_step_norm"]) + " | " +
+            cell(b["damping_over_lambda_max"]) + " |\n";
+    }
+  }
+  return md;
 }
 
 }  // namespace
@@ -126,6 +164,7 @@ std::string inversion_markdown(const Json& summary) {
           percent(e["fraction_within_1e-2"]) + " | " + percent(e["fraction_within_1e-6"]) + " | " +
           cell(e["operator_applications"]) + " |\n";
   }
+  if (summary.contains("settings")) md += settings_section(summary);
   md += "\nQuantiles: " + summary["quantile_definition"].get<std::string>() +
         ". Time ratio: the method's median time over Gauss-Jordan's median time in the same "
         "run. Relative error: |estimate − exact| / exact.\n";

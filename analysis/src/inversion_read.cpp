@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <system_error>
@@ -6,6 +7,7 @@
 #include "fisherkit/analysis/csv.hpp"
 #include "fisherkit/analysis/errors.hpp"
 #include "fisherkit/analysis/inversion.hpp"
+#include "fisherkit/analysis/output.hpp"
 
 #include <fisherkit/solvers/method_registry.hpp>
 
@@ -13,6 +15,53 @@ namespace fisherkit::analysis {
 
 std::vector<std::string> inversion_method_order() {
   return solvers::method_names();
+}
+
+bool is_krylov_method(const std::string& method) {
+  const solvers::MethodInfo* info = solvers::find_method(method);
+  return info != nullptr && info->iterative();
+}
+
+namespace {
+// "s12" -> 12; labels of another form sort after, in order of appearance.
+long setting_index(const std::string& label) {
+  if (label.size() < 2 || label[0] != 's') return -1;
+  long v = 0;
+  for (std::size_t i = 1; i < label.size(); ++i) {
+    if (label[i] < '0' || label[i] > '9') return -1;
+    v = 10 * v + (label[i] - '0');
+  }
+  return v;
+}
+}  // namespace
+
+std::vector<SettingInfo> InversionData::settings() const {
+  std::vector<SettingInfo> out;
+  for (const auto& row : per_update) {
+    auto it = std::find_if(out.begin(), out.end(),
+                           [&](const SettingInfo& s) { return s.label == row.setting; });
+    if (it == out.end()) {
+      out.push_back({row.setting, std::nan(""), std::nan(""), row.damping});
+      it = out.end() - 1;
+    }
+    if (std::isnan(it->rtol) && std::isfinite(row.rtol)) {
+      it->rtol = row.rtol;
+      it->maxit = row.maxit;
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const SettingInfo& a, const SettingInfo& b) {
+    const long ia = setting_index(a.label), ib = setting_index(b.label);
+    if (ia < 0 || ib < 0) return ia >= 0 && ib < 0;
+    return ia < ib;
+  });
+  return out;
+}
+
+std::vector<double> InversionData::dampings() const {
+  std::vector<double> out;
+  for (const auto& row : eigen)
+    if (std::find(out.begin(), out.end(), row.damping) == out.end()) out.push_back(row.damping);
+  return out;
 }
 
 std::vector<std::string> InversionData::methods() const {
@@ -54,6 +103,8 @@ InversionData read_inversion(const std::filesystem::path& folder) {
   const std::size_t c_ops = per_update.column("operator_applications");
   const std::size_t c_seconds = per_update.column("seconds");
   const bool has_cc_angle = per_update.has_column("angle_to_cross_check");
+  const bool has_settings = per_update.has_column("setting") && per_update.has_column("rtol") &&
+                            per_update.has_column("maxit") && per_update.has_column("damping");
   for (std::size_t r = 0; r < per_update.rows(); ++r) {
     UpdateRow row;
     row.update = per_update.integer(r, c_update);
@@ -71,6 +122,16 @@ InversionData read_inversion(const std::filesystem::path& folder) {
     row.seconds = per_update.number(r, c_seconds);
     if (has_cc_angle)
       row.angle_to_cross_check = per_update.number(r, per_update.column("angle_to_cross_check"));
+    if (has_settings) {
+      row.setting = per_update.text(r, per_update.column("setting"));
+      if (row.setting.empty()) {
+        throw InputError(per_update.file().string() + ":" + std::to_string(per_update.line(r)) +
+                         ": column 'setting': empty field");
+      }
+      row.rtol = per_update.number(r, per_update.column("rtol"));
+      row.maxit = per_update.number(r, per_update.column("maxit"));
+      row.damping = per_update.number(r, per_update.column("damping"));
+    }
     data.per_update.push_back(std::move(row));
   }
 
@@ -91,16 +152,20 @@ InversionData read_inversion(const std::filesystem::path& folder) {
   const std::size_t e_step = eigen.column("exact_step_norm");
   const bool has_cc =
       eigen.has_column("lambda_max_cross_check") && eigen.has_column("cross_check_step_difference");
-  std::map<std::int64_t, std::size_t> seen;
+  // One row per (update, damping): a study of several dampings has one per damping.
+  std::map<std::pair<std::int64_t, double>, std::size_t> seen;
+  std::map<std::int64_t, double> first_damping;
   for (std::size_t r = 0; r < eigen.rows(); ++r) {
     EigenRow row;
     row.update = eigen.integer(r, e_update);
-    if (const auto [it, fresh] = seen.emplace(row.update, eigen.line(r)); !fresh) {
-      throw InputError(eigen.file().string() + ":" + std::to_string(eigen.line(r)) + ": update " +
-                       std::to_string(row.update) + " already given on line " +
-                       std::to_string(it->second));
-    }
     row.damping = eigen.number(r, e_damping);
+    if (const auto [it, fresh] = seen.emplace(std::pair{row.update, row.damping}, eigen.line(r));
+        !fresh) {
+      throw InputError(eigen.file().string() + ":" + std::to_string(eigen.line(r)) + ": update " +
+                       std::to_string(row.update) + " at damping " + format_short(row.damping) +
+                       " already given on line " + std::to_string(it->second));
+    }
+    first_damping.emplace(row.update, row.damping);
     row.lambda_max_exact = eigen.number(r, e_exact);
     row.lambda_max_power = eigen.number(r, e_power);
     row.lambda_max_lanczos = eigen.number(r, e_lanczos);
@@ -118,6 +183,13 @@ InversionData read_inversion(const std::filesystem::path& folder) {
   }
 
   data.has_cross_check = has_cc_angle && has_cc;
+  // A folder from before the setting columns: every row was solved at its update's one damping.
+  if (!has_settings) {
+    for (UpdateRow& row : data.per_update) {
+      const auto d = first_damping.find(row.update);
+      if (d != first_damping.end()) row.damping = d->second;
+    }
+  }
 
   const auto run_json = folder / "run.json";
   if (std::filesystem::exists(run_json, ec)) {

@@ -36,21 +36,90 @@ Json estimator_json(const std::vector<EigenRow>& eigen, double EigenRow::*estima
   return j;
 }
 
+using Key = std::pair<std::int64_t, double>;  // (update, damping)
+
+// Every metric of one method over the rows of one setting (or, for "methods", of s0).
+Json method_json(const InversionData& data, const std::string& method, const std::string& setting,
+                 const std::map<Key, const EigenRow*>& eigen_at,
+                 const std::map<Key, double>& gauss_jordan_seconds, double gauss_jordan_median) {
+  std::vector<double> norm, angle, residual, iterations, ops, seconds, norm_ratio, time_ratio,
+      angle_cc;
+  for (const auto& row : data.per_update) {
+    if (row.method != method || row.setting != setting) continue;
+    norm.push_back(row.step_norm);
+    angle.push_back(row.angle_to_exact);
+    residual.push_back(row.relative_residual);
+    iterations.push_back(row.iterations);
+    ops.push_back(row.operator_applications);
+    seconds.push_back(row.seconds);
+    angle_cc.push_back(row.angle_to_cross_check);
+    const Key key{row.update, row.damping};
+    if (const auto e = eigen_at.find(key); e != eigen_at.end()) {
+      const double exact = e->second->exact_step_norm;
+      norm_ratio.push_back(exact > 0.0 ? row.step_norm / exact : std::nan(""));
+    }
+    if (const auto g = gauss_jordan_seconds.find(key); g != gauss_jordan_seconds.end()) {
+      time_ratio.push_back(g->second > 0.0 ? row.seconds / g->second : std::nan(""));
+    }
+  }
+  Json m;
+  m["updates"] = norm.size();
+  m["step_norm"] = to_json(describe(norm));
+  m["angle_to_exact"] = to_json(describe(angle));
+  m["relative_residual"] = to_json(describe(residual));
+  m["iterations"] = to_json(describe(iterations));
+  m["operator_applications"] = to_json(describe(ops));
+  m["seconds"] = to_json(describe(seconds));
+  m["step_norm_ratio_to_exact"] = to_json(describe(norm_ratio));
+  if (data.has_cross_check) m["angle_to_cross_check"] = to_json(describe(angle_cc));
+  const double median_seconds = describe(seconds).median;
+  const bool have_gj = std::isfinite(gauss_jordan_median) && gauss_jordan_median > 0.0;
+  // The headline ratio compares medians, as "CG's time vs Gauss-Jordan's"; the per-update
+  // ratios are kept too since both solves of an update share the same machine state.
+  m["median_seconds_ratio_to_gauss_jordan"] =
+      number_or_null(have_gj ? median_seconds / gauss_jordan_median : std::nan(""));
+  m["speedup_over_gauss_jordan"] = number_or_null(
+      have_gj && median_seconds > 0.0 ? gauss_jordan_median / median_seconds : std::nan(""));
+  m["per_update_seconds_ratio_to_gauss_jordan"] = to_json(describe(time_ratio));
+  return m;
+}
+
+std::vector<double> damping_over_lambda_max(const std::vector<const EigenRow*>& rows) {
+  std::vector<double> ratio;
+  for (const EigenRow* row : rows) {
+    ratio.push_back(row->lambda_max_exact > 0.0 ? row->damping / row->lambda_max_exact
+                                                : std::nan(""));
+  }
+  return ratio;
+}
+
 }  // namespace
 
 Json inversion_summary(const InversionData& data) {
   Json summary;
   const auto methods = data.methods();
-  std::map<std::int64_t, const EigenRow*> eigen_by_update;
-  for (const auto& row : data.eigen) eigen_by_update[row.update] = &row;
-  std::map<std::int64_t, double> gauss_jordan_seconds;
+  const auto settings = data.settings();
+  const auto dampings = data.dampings();
+  const std::string first_setting = settings.empty() ? std::string("s0") : settings.front().label;
+  // The eigenvalue summaries are of the first damping's rows: the estimates repeat across the
+  // dampings of an update, and the first damping is the one the agent stepped with.
+  const double first_damping = dampings.empty() ? std::nan("") : dampings.front();
+  std::vector<EigenRow> eigen_first;
+  std::map<Key, const EigenRow*> eigen_at;
+  std::map<double, std::vector<const EigenRow*>> eigen_by_damping;
+  for (const auto& row : data.eigen) {
+    eigen_at[{row.update, row.damping}] = &row;
+    eigen_by_damping[row.damping].push_back(&row);
+    if (row.damping == first_damping) eigen_first.push_back(row);
+  }
+  std::map<Key, double> gauss_jordan_seconds;
   for (const auto& row : data.per_update) {
-    if (row.method == "gauss-jordan") gauss_jordan_seconds[row.update] = row.seconds;
+    if (row.method == "gauss-jordan") gauss_jordan_seconds[{row.update, row.damping}] = row.seconds;
   }
 
   summary["source"] = {{"folder", data.folder.string()},
                        {"per_update_rows", data.per_update.size()},
-                       {"updates", data.eigen.size()},
+                       {"updates", eigen_first.size()},
                        {"methods", methods}};
   summary["quantile_definition"] = kQuantileDefinition;
   // bench_inversion names its reference in run.json; carry its words rather than guess them.
@@ -60,56 +129,59 @@ Json inversion_summary(const InversionData& data) {
           : Json("the exact reference step of bench_inversion (exact_step_norm, angle_to_exact)");
   summary["run"] = data.run;
 
+  // Gauss-Jordan's median time at the first setting (it does not read rtol or maxit).
   double gauss_jordan_median = std::nan("");
-  if (!gauss_jordan_seconds.empty()) {
+  {
     std::vector<double> gj;
-    for (const auto& [update, s] : gauss_jordan_seconds) gj.push_back(s);
-    gauss_jordan_median = describe(gj).median;
+    for (const auto& row : data.per_update)
+      if (row.method == "gauss-jordan" && row.setting == first_setting) gj.push_back(row.seconds);
+    if (!gj.empty()) gauss_jordan_median = describe(gj).median;
   }
 
   Json per_method = Json::object();
   for (const auto& method : methods) {
-    std::vector<double> norm, angle, residual, iterations, ops, seconds, norm_ratio, time_ratio,
-        angle_cc;
-    for (const auto& row : data.per_update) {
-      if (row.method != method) continue;
-      norm.push_back(row.step_norm);
-      angle.push_back(row.angle_to_exact);
-      residual.push_back(row.relative_residual);
-      iterations.push_back(row.iterations);
-      ops.push_back(row.operator_applications);
-      seconds.push_back(row.seconds);
-      angle_cc.push_back(row.angle_to_cross_check);
-      if (const auto e = eigen_by_update.find(row.update); e != eigen_by_update.end()) {
-        const double exact = e->second->exact_step_norm;
-        norm_ratio.push_back(exact > 0.0 ? row.step_norm / exact : std::nan(""));
-      }
-      if (const auto g = gauss_jordan_seconds.find(row.update); g != gauss_jordan_seconds.end()) {
-        time_ratio.push_back(g->second > 0.0 ? row.seconds / g->second : std::nan(""));
-      }
-    }
-    Json m;
-    m["updates"] = norm.size();
-    m["step_norm"] = to_json(describe(norm));
-    m["angle_to_exact"] = to_json(describe(angle));
-    m["relative_residual"] = to_json(describe(residual));
-    m["iterations"] = to_json(describe(iterations));
-    m["operator_applications"] = to_json(describe(ops));
-    m["seconds"] = to_json(describe(seconds));
-    m["step_norm_ratio_to_exact"] = to_json(describe(norm_ratio));
-    if (data.has_cross_check) m["angle_to_cross_check"] = to_json(describe(angle_cc));
-    const double median_seconds = describe(seconds).median;
-    const bool have_gj = std::isfinite(gauss_jordan_median) && gauss_jordan_median > 0.0;
-    // The headline ratio compares medians, as "CG's time vs Gauss-Jordan's"; the per-update
-    // ratios are kept too since both solves of an update share the same machine state.
-    m["median_seconds_ratio_to_gauss_jordan"] =
-        number_or_null(have_gj ? median_seconds / gauss_jordan_median : std::nan(""));
-    m["speedup_over_gauss_jordan"] = number_or_null(
-        have_gj && median_seconds > 0.0 ? gauss_jordan_median / median_seconds : std::nan(""));
-    m["per_update_seconds_ratio_to_gauss_jordan"] = to_json(describe(time_ratio));
-    per_method[method] = std::move(m);
+    Json m = method_json(data, method, first_setting, eigen_at, gauss_jordan_seconds,
+                         gauss_jordan_median);
+    if (m["updates"].get<std::size_t>() > 0) per_method[method] = std::move(m);
   }
   summary["methods"] = std::move(per_method);
+
+  if (settings.size() > 1) {
+    Json table = Json::array();
+    Json by_setting = Json::object();
+    for (const SettingInfo& setting : settings) {
+      const auto rows = eigen_by_damping.find(setting.damping);
+      Json t;
+      t["setting"] = setting.label;
+      t["rtol"] = number_or_null(setting.rtol);
+      t["maxit"] = number_or_null(setting.maxit);
+      t["damping"] = number_or_null(setting.damping);
+      t["damping_over_lambda_max"] = to_json(describe(damping_over_lambda_max(
+          rows != eigen_by_damping.end() ? rows->second : std::vector<const EigenRow*>{})));
+      table.push_back(std::move(t));
+      Json per = Json::object();
+      for (const auto& method : methods) {
+        Json m = method_json(data, method, setting.label, eigen_at, gauss_jordan_seconds,
+                             gauss_jordan_median);
+        if (m["updates"].get<std::size_t>() > 0) per[method] = std::move(m);
+      }
+      by_setting[setting.label] = std::move(per);
+    }
+    summary["settings"] = std::move(table);
+    summary["by_setting"] = std::move(by_setting);
+    Json by_damping = Json::array();
+    for (double d : dampings) {
+      const auto& rows = eigen_by_damping[d];
+      std::vector<double> norm;
+      for (const EigenRow* row : rows) norm.push_back(row->exact_step_norm);
+      by_damping.push_back(
+          {{"damping", d},
+           {"updates", rows.size()},
+           {"exact_step_norm", to_json(describe(norm))},
+           {"damping_over_lambda_max", to_json(describe(damping_over_lambda_max(rows)))}});
+    }
+    summary["by_damping"] = std::move(by_damping);
+  }
 
   // Which methods bench_inversion did not run at every compared update, in its words.
   if (data.run.is_object() && data.run.contains("method_schedule")) {
@@ -121,7 +193,7 @@ Json inversion_summary(const InversionData& data) {
   if (data.has_cross_check) {
     std::vector<double> step_difference, lambda_difference;
     std::size_t checked = 0;
-    for (const auto& row : data.eigen) {
+    for (const auto& row : eigen_first) {
       if (!std::isfinite(row.cross_check_step_difference)) continue;
       ++checked;
       step_difference.push_back(row.cross_check_step_difference);
@@ -135,7 +207,7 @@ Json inversion_summary(const InversionData& data) {
   }
 
   std::vector<double> damping, lambda_exact, ratio;
-  for (const auto& row : data.eigen) {
+  for (const auto& row : eigen_first) {
     damping.push_back(row.damping);
     lambda_exact.push_back(row.lambda_max_exact);
     ratio.push_back(row.lambda_max_exact > 0.0 ? row.damping / row.lambda_max_exact : std::nan(""));
@@ -148,11 +220,11 @@ Json inversion_summary(const InversionData& data) {
   summary["damping_over_lambda_max"] = std::move(dr);
 
   Json estimators;
-  estimators["power"] = estimator_json(data.eigen, &EigenRow::lambda_max_power,
+  estimators["power"] = estimator_json(eigen_first, &EigenRow::lambda_max_power,
                                        &EigenRow::power_operator_applications);
-  estimators["lanczos"] = estimator_json(data.eigen, &EigenRow::lambda_max_lanczos,
+  estimators["lanczos"] = estimator_json(eigen_first, &EigenRow::lambda_max_lanczos,
                                          &EigenRow::lanczos_operator_applications);
-  estimators["paper"] = estimator_json(data.eigen, &EigenRow::lambda_max_paper,
+  estimators["paper"] = estimator_json(eigen_first, &EigenRow::lambda_max_paper,
                                        &EigenRow::paper_operator_applications);
   summary["lambda_max_estimators"] = std::move(estimators);
   return summary;

@@ -33,6 +33,21 @@ struct UpdateRow {
   /// Radians to the p × p eigendecomposition's step (NaN where it was not computed, or in a
   /// folder from before the column).
   double angle_to_cross_check = std::nan("");
+  /// The compared setting (s0, s1, … ; s0 in a folder from before the column), its Krylov
+  /// tolerance and cap (NaN for the methods that do not read them) and its damping (in a folder
+  /// from before the column: eigen.csv's damping of the update).
+  std::string setting = "s0";
+  double rtol = std::nan("");
+  double maxit = std::nan("");
+  double damping = std::nan("");
+};
+
+/// One compared setting: a combination of a Krylov tolerance, cap and damping.
+struct SettingInfo {
+  std::string label;
+  double rtol = std::nan("");  ///< NaN when no Krylov method ran under it
+  double maxit = std::nan("");
+  double damping = std::nan("");
 };
 
 /// One row of eigen.csv.
@@ -63,12 +78,19 @@ struct InversionData {
   bool has_cross_check = false;
   /// Methods present, in inversion_method_order() first, then in order of appearance.
   std::vector<std::string> methods() const;
+  /// The settings present, by their index (s0 first): the stepping setting of a live run.
+  std::vector<SettingInfo> settings() const;
+  /// The dampings of eigen.csv in their order of first appearance (the order of the list).
+  std::vector<double> dampings() const;
 };
 
+/// True for the Krylov methods of the registry (those that read rtol and maxit).
+bool is_krylov_method(const std::string& method);
+
 /// Reads per_update.csv, eigen.csv (both required, with the columns of the bench_inversion
-/// contract; the cross-check columns are read when present, other extra columns are ignored) and
-/// run.json (optional). InputError naming the file, line
-/// and column on anything missing or malformed, or an update listed twice in eigen.csv.
+/// contract; the cross-check and setting columns are read when present, other extra columns are
+/// ignored) and run.json (optional). InputError naming the file, line and column on anything
+/// missing or malformed, or an (update, damping) listed twice in eigen.csv.
 InversionData read_inversion(const std::filesystem::path& folder);
 
 /// The summary as JSON (see summary.json in the README): for each method the Summary (count,
@@ -83,6 +105,11 @@ InversionData read_inversion(const std::filesystem::path& folder);
 /// Summary of angle_to_cross_check and, under "reference_cross_check", the updates checked and the
 /// Summary of the two references' step difference and λmax relative difference; run.json's
 /// method_schedule and cross_check (which methods did not run at every update, and why).
+/// "methods" and the eigenvalue summaries are those of the first setting (s0) and its damping.
+/// With more than one setting: "settings" (label, rtol, maxit, damping and the Summary of
+/// d / λmax of each), "by_setting" (every method's metrics above per setting, a method under the
+/// settings it ran under) and "by_damping" (per damping: the Summary of ‖x*‖ and of d / λmax).
+/// Step-norm and time ratios pair rows of the same update and damping.
 nlohmann::ordered_json inversion_summary(const InversionData& data);
 
 /// The summary as Markdown: a settings list, one table of the methods, the methods not run at every
@@ -94,6 +121,12 @@ std::string inversion_markdown(const nlohmann::ordered_json& summary);
 /// inversion.png/.svg (2×2 panels: step norms, angles to the exact step (log), seconds per solve
 /// (log), λmax with the damping, against the update, raw values as dots and `window`-update moving
 /// averages as lines) and lambda_max_estimators.png/.svg (relative error of each estimator, log).
+/// With more than one setting also accuracy_cost.png/.svg (at the first damping: the angle to the
+/// exact step and ‖x‖ / ‖x*‖ against operator applications and against seconds, log axes, one
+/// curve per method through the medians of its settings with IQR bars), and with more than one
+/// damping damping.png/.svg (per Krylov method, at the first tolerance and cap: the angle,
+/// iterations and ‖x‖ against each damping's median d / λmax, log axis, medians with IQR bars).
+/// inversion and lambda_max_estimators show the first setting (s0) and its damping.
 /// Returns the files written. PlotError if gnuplot fails.
 std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& data,
                                                           const std::filesystem::path& out_dir,
