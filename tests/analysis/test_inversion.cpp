@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -291,7 +292,8 @@ TEST(InversionInput, NamesTheMissingFileOrColumnOrBadValue) {
   write_study(dir.path());
   write_file(dir / "eigen.csv",
              std::string(kEigenHeader) + "0,6,1,1,1,1,1,1,1,1\n0,6,1,1,1,1,1,1,1,1\n");
-  EXPECT_THAT(input_error(dir.path()), HasSubstr("eigen.csv:3: update 0 already given on line 2"));
+  EXPECT_THAT(input_error(dir.path()),
+              HasSubstr("eigen.csv:3: update 0 at damping 6 already given on line 2"));
   write_study(dir.path());
   write_file(dir / "run.json", "{\"env\": ");
   EXPECT_THAT(input_error(dir.path()), HasSubstr("run.json: not valid JSON"));
@@ -358,4 +360,143 @@ TEST(InversionFigures, AFailingGnuplotIsAPlotErrorWithItsStatus) {
   } catch (const fa::PlotError& e) {
     EXPECT_THAT(e.what(), HasSubstr("exited with status 1"));
   }
+}
+
+namespace {
+
+// Three updates of a settings study: cg under rtol 1e-2 and 1e-6 at d = 6 and 60 (s0..s3), and
+// gauss-jordan once per damping under its first setting (s0, s2), rtol and maxit nan.
+void write_settings_study(const std::filesystem::path& dir) {
+  std::string per_update = std::string(kPerUpdateHeader);
+  per_update.pop_back();
+  per_update += ",angle_to_cross_check,setting,rtol,maxit,damping\n";
+  std::string eigen = std::string(kEigenHeader);
+  const double lambda[] = {60, 100, 120};
+  for (int u = 0; u < 3; ++u) {
+    const auto row = [&](const char* method, double norm, double angle, int its, double seconds,
+                         const char* setting, const char* rtol, const char* maxit, double d) {
+      char line[512];
+      std::snprintf(line, sizeof line, "%d,0,%s,%.17g,%.17g,1e-5,%d,%d,%.17g,nan,%s,%s,%s,%g\n", u,
+                    method, norm, angle, its, its, seconds, setting, rtol, maxit, d);
+      per_update += line;
+    };
+    for (double d : {6.0, 60.0}) {
+      const double exact = 1.0 / d;
+      const bool first = d == 6.0;
+      row("gauss-jordan", exact, 0.0, 1, 0.03, first ? "s0" : "s2", "nan", "nan", d);
+      row("cg", 0.5 * exact, 0.1, 2 + u, 1e-4, first ? "s0" : "s2", "0.01", "50", d);
+      row("cg", exact, 1e-7, 10 + u, 5e-4, first ? "s1" : "s3", "1e-06", "50", d);
+      char line[256];
+      std::snprintf(line, sizeof line, "%d,%g,%g,%g,%g,%g,10,30,5000,%.17g\n", u, d, lambda[u],
+                    lambda[u], lambda[u], lambda[u], exact);
+      eigen += line;
+    }
+  }
+  write_file(dir / "per_update.csv", per_update);
+  write_file(dir / "eigen.csv", eigen);
+}
+
+}  // namespace
+
+TEST(InversionSettings, SummarisesEveryMetricPerMethodAndSetting) {
+  ScratchFolder dir;
+  write_settings_study(dir.path());
+  const auto data = fa::read_inversion(dir.path());
+  const auto settings = data.settings();
+  ASSERT_EQ(settings.size(), 4u);
+  EXPECT_EQ(settings[1].label, "s1");
+  EXPECT_EQ(settings[1].rtol, 1e-6);
+  EXPECT_EQ(settings[1].maxit, 50);
+  EXPECT_EQ(settings[2].damping, 60);
+  EXPECT_EQ(data.dampings(), (std::vector<double>{6, 60}));
+  const auto gj = std::find_if(data.per_update.begin(), data.per_update.end(),
+                               [](const fa::UpdateRow& r) { return r.method == "gauss-jordan"; });
+  EXPECT_TRUE(std::isnan(gj->rtol));
+  EXPECT_TRUE(std::isnan(gj->maxit));
+
+  const Json s = fa::summarize_inversion(dir.path(), tables_only()).summary;
+  EXPECT_EQ(s["source"]["updates"], 3);
+  // "methods" is the first setting's: cg at rtol 1e-2, d = 6, half the exact step.
+  EXPECT_NEAR(s["methods"]["cg"]["step_norm_ratio_to_exact"]["median"].get<double>(), 0.5, 1e-12);
+  ASSERT_EQ(s["settings"].size(), 4u);
+  EXPECT_EQ(s["settings"][3]["setting"], "s3");
+  EXPECT_EQ(s["settings"][3]["rtol"], 1e-6);
+  EXPECT_NEAR(s["settings"][3]["damping_over_lambda_max"]["median"].get<double>(), 0.6, 1e-12);
+  // Every setting has cg; gauss-jordan only the first of each damping.
+  for (const char* label : {"s0", "s1", "s2", "s3"})
+    EXPECT_TRUE(s["by_setting"][label].contains("cg"));
+  EXPECT_TRUE(s["by_setting"]["s2"].contains("gauss-jordan"));
+  EXPECT_FALSE(s["by_setting"]["s3"].contains("gauss-jordan"));
+  // Ratios pair rows of the same update and damping.
+  EXPECT_NEAR(s["by_setting"]["s3"]["cg"]["step_norm_ratio_to_exact"]["median"].get<double>(), 1.0,
+              1e-12);
+  EXPECT_NEAR(s["by_setting"]["s3"]["cg"]["iterations"]["median"].get<double>(), 11, 1e-12);
+  EXPECT_NEAR(s["by_setting"]["s1"]["cg"]["per_update_seconds_ratio_to_gauss_jordan"]["median"]
+                  .get<double>(),
+              5e-4 / 0.03, 1e-12);
+  ASSERT_EQ(s["by_damping"].size(), 2u);
+  EXPECT_NEAR(s["by_damping"][1]["exact_step_norm"]["median"].get<double>(), 1.0 / 60, 1e-12);
+  // The eigenvalue summaries are the first damping's, not every row's.
+  EXPECT_NEAR(s["damping"]["max"].get<double>(), 6, 1e-12);
+  const std::string md = read_file(dir / "summary.md");
+  EXPECT_THAT(md, HasSubstr("### Per setting"));
+  EXPECT_THAT(md, HasSubstr("| s3 | cg |"));
+}
+
+TEST(InversionSettings, AFolderFromBeforeTheSettingsReadsAsOneSetting) {
+  ScratchFolder dir;
+  write_study(dir.path());
+  const auto data = fa::read_inversion(dir.path());
+  ASSERT_EQ(data.settings().size(), 1u);
+  EXPECT_EQ(data.settings()[0].label, "s0");
+  for (const auto& row : data.per_update) EXPECT_EQ(row.damping, 6);
+  const Json s = fa::summarize_inversion(dir.path(), tables_only()).summary;
+  EXPECT_FALSE(s.contains("settings"));
+  EXPECT_FALSE(s.contains("by_setting"));
+}
+
+TEST(InversionFigures, DrawsTheAccuracyCostAndDampingFiguresForASettingsStudyOnly) {
+  ASSERT_TRUE(fa::gnuplot_available()) << "gnuplot (Debian gnuplot-nox) is a dependency";
+  ScratchFolder dir;
+  write_settings_study(dir.path());
+  const auto report = fa::summarize_inversion(dir.path());
+  for (const char* stem : {"accuracy_cost", "damping"}) {
+    for (const char* ext : {".dat", ".gp", ".png", ".svg"}) {
+      const auto file = dir / (std::string(stem) + ext);
+      ASSERT_TRUE(std::filesystem::exists(file)) << file;
+      EXPECT_NE(std::find(report.written.begin(), report.written.end(), file), report.written.end())
+          << file;
+    }
+    const std::string png = read_file(dir / (std::string(stem) + ".png"));
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << stem;
+  }
+  // accuracy_cost: cg's block holds its two settings at the first damping, cheaper first.
+  const std::string ac = read_file(dir / "accuracy_cost.dat");
+  const auto cg = ac.find("# cg:");
+  ASSERT_NE(cg, std::string::npos) << ac;
+  EXPECT_LT(ac.find("\ns0 ", cg), ac.find("\ns1 ", cg));
+  EXPECT_EQ(ac.find("\ns2 "), std::string::npos) << "only the first damping";
+  // damping: one line per damping for cg, at d / λmax medians 0.06 and 0.6.
+  std::istringstream dd(read_file(dir / "damping.dat"));
+  std::vector<std::pair<double, double>> cg_points;
+  for (std::string line; std::getline(dd, line);) {
+    if (line.starts_with("# cg-") || (line.starts_with("#") && !cg_points.empty())) break;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    double d = 0, ratio = 0;
+    fields >> d >> ratio;
+    cg_points.emplace_back(d, ratio);
+  }
+  ASSERT_EQ(cg_points.size(), 2u) << read_file(dir / "damping.dat");
+  EXPECT_EQ(cg_points[0].first, 6);
+  EXPECT_NEAR(cg_points[0].second, 0.06, 1e-12);
+  EXPECT_EQ(cg_points[1].first, 60);
+  EXPECT_NEAR(cg_points[1].second, 0.6, 1e-12);
+
+  ScratchFolder single;
+  write_study(single.path());
+  fa::summarize_inversion(single.path());
+  EXPECT_TRUE(std::filesystem::exists(single / "inversion.png"));
+  EXPECT_FALSE(std::filesystem::exists(single / "accuracy_cost.png"));
+  EXPECT_FALSE(std::filesystem::exists(single / "damping.png"));
 }

@@ -15,6 +15,7 @@ endforeach()
 # The end-to-end tests run the tools (and a short `ngdqn train`): build them first.
 add_dependencies(bench_bench_inversion bench_inversion ngdqn)
 add_dependencies(bench_bench_inversion_scale bench_inversion)
+add_dependencies(bench_bench_inversion_axes bench_inversion)
 if(TARGET bench_solvers)
   add_dependencies(bench_bench_solvers bench_solvers ngdqn)
   add_dependencies(bench_benchmark_suites bench_solvers bench_fisher bench_envs)

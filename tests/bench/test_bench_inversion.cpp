@@ -112,7 +112,7 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
   }
   EXPECT_EQ(read_csv(live() / "per_update.csv").header,
             split("update,episode,method,step_norm,angle_to_exact,relative_residual,iterations,"
-                  "operator_applications,seconds,angle_to_cross_check"));
+                  "operator_applications,seconds,angle_to_cross_check,setting,rtol,maxit,damping"));
   EXPECT_EQ(read_csv(live() / "eigen.csv").header,
             split("update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,"
                   "lambda_max_paper,power_operator_applications,lanczos_operator_applications,"
