@@ -375,17 +375,16 @@ int main(int argc, char** argv) {
       app.add_option("--stepper", cli.stepper,
                      "Solver that steps the agent (default cg): " + solvers::method_list());
   // The compared settings: every combination of the three lists; the agent steps with the first.
-  const std::string lists_doc =
-      "; a comma-separated list compares every combination of --damping, --solver-rtol and "
-      "--maxit on the same systems (the agent steps with the first of each)";
-  app.add_option("--damping", cli.damping, "Fixed damping d (default: preset's, 6)" + lists_doc)
+  app.add_option("--damping", cli.damping,
+                 "Fixed damping d (default: preset's, 6). --damping, --solver-rtol and --maxit "
+                 "take comma-separated lists: every combination is compared on the same systems, "
+                 "and the agent steps with the first of each")
       ->check(list_of("damping"));
   app.add_option("--solver-rtol", cli.solver_rtol,
                  "Relative tolerance of the Krylov solvers, live and compared, " +
-                     solvers::KrylovSettings::rtol_range.describe() + " (default 1e-4)" + lists_doc)
+                     solvers::KrylovSettings::rtol_range.describe() + " (default 1e-4; a list)")
       ->check(list_of("solver_rtol"));
-  app.add_option("--maxit", cli.maxit,
-                 "Iteration cap of the Krylov solvers (default 50)" + lists_doc)
+  app.add_option("--maxit", cli.maxit, "Iteration cap of the Krylov solvers (default 50; a list)")
       ->check(list_of("maxit"));
   app.add_option("--seed", cli.seed,
                  "Seed of the run and the estimators' start vectors (default 0)");
