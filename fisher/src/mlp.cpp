@@ -60,6 +60,21 @@ Activation activation_from_string(std::string_view name) {
                               "\" (expected \"tanh\" or \"relu\")");
 }
 
+std::string_view to_string(Init init) {
+  switch (init) {
+    case Init::glorot: return "glorot";
+    case Init::normal: return "normal";
+  }
+  return "unknown";
+}
+
+Init init_from_string(std::string_view name) {
+  if (name == "glorot") return Init::glorot;
+  if (name == "normal") return Init::normal;
+  throw std::invalid_argument("unknown initialisation \"" + std::string(name) +
+                              "\" (expected \"glorot\" or \"normal\")");
+}
+
 Mlp::Mlp(MlpSpec spec) : spec_(std::move(spec)) {
   if (spec_.layers.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw std::invalid_argument("Mlp: too many layers");
@@ -85,8 +100,16 @@ Mlp::Mlp(MlpSpec spec) : spec_(std::move(spec)) {
   num_params_ = off;
 }
 
-Vector Mlp::init_params(std::mt19937_64& rng) const {
+Vector Mlp::init_params(std::mt19937_64& rng, Init init) const {
   Vector theta = Vector::Zero(num_params_);
+  if (init == Init::normal) {
+    random::Normal normal(rng);
+    for (int l = 0; l < num_layers(); ++l) {
+      const Eigen::Index count = Eigen::Index(fan_out(l)) * fan_in(l);
+      for (Eigen::Index i = 0; i < count; ++i) theta[weight_offset(l) + i] = normal();
+    }
+    return theta;
+  }
   for (int l = 0; l < num_layers(); ++l) {
     const double limit = std::sqrt(6.0 / (fan_in(l) + fan_out(l)));
     const Eigen::Index count = Eigen::Index(fan_out(l)) * fan_in(l);

@@ -5,5 +5,5 @@ file(GLOB FISHERKIT_FISHER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/t
 foreach(src ${FISHERKIT_FISHER_TESTS})
   get_filename_component(stem ${src} NAME_WE)
   string(REGEX REPLACE "^test_" "" stem ${stem})
-  fisherkit_add_test(NAME fisher_${stem} SOURCES ${src} LIBS fisherkit::fisher HDF5::HDF5)
+  fisherkit_add_test(NAME fisher_${stem} SOURCES ${src} LIBS fisherkit::fisher fisherkit::random HDF5::HDF5)
 endforeach()

@@ -4,6 +4,9 @@
 
 #include "network_cases.hpp"
 
+#include <fisherkit/random/portable.hpp>
+#include <fisherkit/solvers/eigenvalue_estimate.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -121,6 +124,66 @@ TEST(MlpInit, FirstWeightsArePinned) {
   EXPECT_EQ(theta[0], 0x1.358246f7d53ccp-3);
   EXPECT_EQ(theta[1], 0x1.1154b4ab79167p-2);
   EXPECT_EQ(theta[2], -0x1.d17d4ea4ac19ap-3);
+}
+
+// N(0, 1) weights are fisherkit::random::Normal's draws in θ's order, the biases taking none. The
+// expected numbers come from the definition alone (an independent mt19937_64 and Marsaglia's polar
+// method in IEEE doubles): draws 1-3, 256 and 257 of seed 7.
+TEST(MlpInit, FirstNormalWeightsArePinned) {
+  const Mlp net({{4, 64, 2}, Activation::tanh});
+  std::mt19937_64 rng(7);
+  const Vector theta = net.init_params(rng, Init::normal);
+  EXPECT_EQ(theta[0], -0x1.f1f3c2f1a30bfp-1);
+  EXPECT_EQ(theta[1], 0x1.bed1e6a2baf15p-1);
+  EXPECT_EQ(theta[2], 0x1.74868e51a143dp+0);
+  EXPECT_EQ(theta[net.bias_offset(0) - 1], -0x1.1f7cc679546e0p-2);
+  EXPECT_EQ(theta[net.weight_offset(1)], -0x1.ad9bc0c8fc528p-1);
+  for (int l = 0; l < net.num_layers(); ++l)
+    for (int i = 0; i < net.fan_out(l); ++i) EXPECT_EQ(theta[net.bias_offset(l) + i], 0.0);
+}
+
+TEST(MlpInit, NormalWeightsHaveUnitVarianceAndTheDrawsOfTheSharedNormal) {
+  // 200,800 weights of a fixed seed: the sample moments are fixed numbers; the bounds are some 5
+  // standard errors wide, so they say "N(0, 1)" and not "U(±limit)" (variance 2 / (in + out)).
+  const Mlp net({{400, 500, 2}, Activation::relu});
+  std::mt19937_64 rng(11), same(11);
+  const Vector theta = net.init_params(rng, Init::normal);
+  random::Normal normal(same);
+  double sum = 0, squares = 0;
+  Eigen::Index weights = 0;
+  for (int l = 0; l < net.num_layers(); ++l) {
+    for (Eigen::Index i = 0; i < Eigen::Index(net.fan_out(l)) * net.fan_in(l); ++i) {
+      const double w = theta[net.weight_offset(l) + i];
+      ASSERT_EQ(w, normal());
+      sum += w;
+      squares += w * w;
+      ++weights;
+    }
+    EXPECT_TRUE(theta.segment(net.bias_offset(l), net.fan_out(l)).isZero(0.0));
+  }
+  const double mean = sum / weights;
+  EXPECT_LT(std::fabs(mean), 0.012);
+  EXPECT_NEAR(squares / weights - mean * mean, 1.0, 0.016);
+}
+
+// fisher's N(0, 1) weights and the λmax estimators' start vectors are one construction kept in
+// two places (solvers depends on nothing of ours): they must stay draw for draw the same.
+TEST(MlpInit, TheSharedNormalIsTheEstimatorsNormal) {
+  for (const std::uint64_t seed : {0u, 42u, 7u}) {
+    std::mt19937_64 a(seed), b(seed);
+    random::Normal shared(a);
+    solvers::detail::PortableNormal estimators(b);
+    for (int i = 0; i < 1000; ++i) ASSERT_EQ(shared(), estimators()) << "seed " << seed;
+  }
+}
+
+TEST(MlpInit, GlorotIsTheDefault) {
+  const Mlp net({{4, 64, 2}, Activation::tanh});
+  std::mt19937_64 a(7), b(7);
+  EXPECT_EQ(net.init_params(a), net.init_params(b, Init::glorot));
+  EXPECT_EQ(init_from_string("normal"), Init::normal);
+  EXPECT_EQ(to_string(Init::glorot), "glorot");
+  EXPECT_THROW(init_from_string("xavier"), std::invalid_argument);
 }
 
 class MlpDerivatives : public ::testing::TestWithParam<NetworkCase> {

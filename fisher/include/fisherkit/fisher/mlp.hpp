@@ -31,6 +31,15 @@ std::string_view to_string(Activation a);
 /// "tanh" or "relu"; anything else throws std::invalid_argument.
 Activation activation_from_string(std::string_view name);
 
+/// How init_params draws the weights (biases are zero either way): Glorot uniform, the default of
+/// Lasagne and Keras; or standard normal N(0, 1), which puts CartPole's inversion study in the
+/// paper's Figure 3 regime (λmax of F in the 70s, d = 6 at 5–10 % of it; ngdqn.md §9).
+enum class Init { glorot, normal };
+
+std::string_view to_string(Init init);
+/// "glorot" or "normal"; anything else throws std::invalid_argument naming both.
+Init init_from_string(std::string_view name);
+
 struct MlpSpec {
   std::vector<int> layers;                   ///< {inputs, hidden..., outputs}, e.g. {4, 64, 2}
   Activation activation = Activation::tanh;  ///< of every hidden layer (the output is linear)
@@ -86,9 +95,10 @@ class Mlp {
     return offsets_[l] + Eigen::Index(fan_out(l)) * fan_in(l);
   }
 
-  /// Glorot-uniform weights (U(±√(6/(in+out))), one fisherkit::random::uniform draw each, layer by
-  /// layer in θ's order: the same θ with any standard library), zero biases.
-  Vector init_params(std::mt19937_64& rng) const;
+  /// Weights layer by layer in θ's order, zero biases; the same θ with any standard library.
+  /// glorot: U(±√(6/(in+out))), one fisherkit::random::uniform draw each. normal: N(0, 1), from
+  /// one fisherkit::random::Normal (Marsaglia's polar method) over the whole network.
+  Vector init_params(std::mt19937_64& rng, Init init = Init::glorot) const;
 
   /// Q = net(S), caching the activations in ws (ws keeps a pointer to S: S must outlive the
   /// products that follow and must not change in between).

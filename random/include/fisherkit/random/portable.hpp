@@ -7,7 +7,8 @@
 // resets and LunarLander's terrain and dispersion, the network's initialisation, ε-greedy, replay
 // sampling — goes through these mappings instead, so a seed means the same run with any library.
 // They are numpy's constructions (random(), uniform(low, high), integers(low, high)), one engine
-// call per draw; the numbers are not numpy's (the engine is not its PCG64).
+// call per draw; the numbers are not numpy's (the engine is not its PCG64). Normal draws use
+// Marsaglia's polar method (two engine calls per attempt, two draws per accepted pair).
 //
 // Header-only, with no dependency beyond the standard library: envs and fisher (and, through
 // fisher, agent) include it; solvers does not.
@@ -44,5 +45,40 @@ inline std::int64_t integer(Engine& e, std::int64_t low, std::int64_t high) {
 inline bool bernoulli(Engine& e, double p) {
   return unit(e) < p;
 }
+
+/// Standard normal draws by Marsaglia's polar method on unit(): the pair (u, v) uniform on the
+/// square is accepted inside the unit disc, and gives u·√(−2 ln s / s) now and v·√(−2 ln s / s) at
+/// the next call. The same construction, draw for draw, as the λmax estimators' start vectors
+/// (solvers' detail::PortableNormal, which keeps its own copy because solvers depends on nothing
+/// of ours; tests/fisher pins the two together).
+class Normal {
+ public:
+  explicit Normal(Engine& engine) : engine_(&engine) {}
+
+  double operator()() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u = 0, v = 0, s = 0;
+    do {
+      u = 2 * unit(*engine_) - 1;
+      v = 2 * unit(*engine_) - 1;
+      // Both squares are stored before the sum, so that no build contracts them into an FMA
+      // and the draws are the same native or portable.
+      const volatile double uu = u * u, vv = v * v;
+      s = uu + vv;
+    } while (s >= 1 || s == 0);
+    const double scale = std::sqrt(-2 * std::log(s) / s);
+    spare_ = v * scale;
+    has_spare_ = true;
+    return u * scale;
+  }
+
+ private:
+  Engine* engine_;
+  double spare_ = 0;
+  bool has_spare_ = false;
+};
 
 }  // namespace fisherkit::random
