@@ -291,8 +291,12 @@ Config config_from_json(const nlohmann::json& j) {
   for (const auto& [key, value] : j.items())
     if (!solvers::has_field<Config>(key))
       throw std::invalid_argument("unknown field '" + key + "'");
+  // init came after the first configurations were written; those were all Glorot runs.
+  json with_later = j;
+  if (!with_later.contains("init"))
+    with_later["init"] = std::string(fisher::to_string(fisher::Init::glorot));
   Config c;
-  solvers::fields_from_json(j, c);
+  solvers::fields_from_json(with_later, c);
   validate(c);
   return c;
 }

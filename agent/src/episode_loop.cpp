@@ -57,7 +57,7 @@ EpisodeLoop::EpisodeLoop(Config config)
   state_.explore_rng.seed(stream_seed(cfg_.seed, 2));
   state_.replay_rng.seed(stream_seed(cfg_.seed, 3));
   std::mt19937_64 init_rng(stream_seed(cfg_.seed, 1));
-  state_.theta = net_.init_params(init_rng);
+  state_.theta = net_.init_params(init_rng, cfg_.init);
   state_.theta_target = state_.theta;
   if (cfg_.algorithm == Algorithm::dqn)
     state_.adam.emplace(net_.num_params(),

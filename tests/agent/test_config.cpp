@@ -280,6 +280,32 @@ TEST(ConfigJson, RejectsUnknownAndMissingFields) {
   EXPECT_THROW(config_from_json(w), std::invalid_argument);
 }
 
+TEST(ConfigInit, IsGlorotByDefaultAndNormalByOverride) {
+  Config c = make_preset("ngdqn-cg", "CartPole-v0");
+  EXPECT_EQ(c.init, fisher::Init::glorot);
+  EXPECT_EQ(to_json(c)["init"], "glorot");
+  apply_override(c, "init=normal");
+  EXPECT_EQ(c.init, fisher::Init::normal);
+  EXPECT_EQ(config_from_json(to_json(c)).init, fisher::Init::normal);
+  try {
+    apply_override(c, "init=xavier");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'xavier'"));
+    EXPECT_THAT(e.what(), HasSubstr("glorot, normal"));
+  }
+  EXPECT_EQ(c.init, fisher::Init::normal);  // a refused override changes nothing
+}
+
+TEST(ConfigInit, AConfigurationWrittenBeforeTheSettingReadsAsGlorot) {
+  Config c = make_preset("ngdqn-cg", "CartPole-v0");
+  auto j = to_json(c);
+  j.erase("init");
+  EXPECT_EQ(config_from_json(j).init, fisher::Init::glorot);
+  j["init"] = "uniform";
+  EXPECT_THROW(config_from_json(j), std::invalid_argument);
+}
+
 TEST(Seeds, EpisodeSeedsDifferAcrossEpisodesAndRunsAndRepeat) {
   EXPECT_EQ(episode_seed(1, 5), episode_seed(1, 5));
   EXPECT_NE(episode_seed(1, 5), episode_seed(1, 6));

@@ -93,6 +93,10 @@ INSTANTIATE_TEST_SUITE_P(
             "solver",
             {"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--set", "solver=qr"},
             "qr"},
+        BadInputCase{
+            "init",
+            {"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--set", "init=xavier"},
+            "known: glorot, normal"},
         BadInputCase{"range",
                      {"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--set", "gamma=2"},
                      "gamma"},

@@ -152,6 +152,29 @@ TEST(Checkpoint, RejectsAnotherConfigurationAndGarbage) {
   EXPECT_THROW(t.load_checkpoint(path + ".missing"), std::runtime_error);
 }
 
+// The first update sees θ₀: the network's init_params on the run's init stream, for either init.
+TEST(Initialisation, ThetaZeroIsTheConfiguredInitOnTheInitStream) {
+  for (const fisherkit::fisher::Init init :
+       {fisherkit::fisher::Init::glorot, fisherkit::fisher::Init::normal}) {
+    Config c = small("ngdqn-cg");
+    c.init = init;
+    Trainer t(c);
+    Eigen::VectorXd first;
+    t.set_update_observer([&](const UpdateView& v) {
+      if (v.update == 0) first = v.theta;
+    });
+    while (first.size() == 0 && t.episodes_done() < c.episodes) t.run_episode();
+    std::mt19937_64 rng(stream_seed(c.seed, 1));
+    ASSERT_EQ(first, t.network().init_params(rng, init)) << to_string(init);
+    // N(0, 1) weights are some 5 times Glorot's U(±0.53) for the 4-16 layer, in norm.
+    const double norm = first.norm();
+    if (init == fisherkit::fisher::Init::normal)
+      EXPECT_GT(norm, 8.0);
+    else
+      EXPECT_LT(norm, 4.0);
+  }
+}
+
 TEST(UpdateObserver, SeesEveryUpdateBeforeTheStepAndTheStepIsThetaMinusAlphaX) {
   Trainer t(small("ngdqn-minresqlp"));
   std::int64_t calls = 0;
@@ -216,9 +239,9 @@ TEST(NaturalGradientSolver, EveryMethodSolvesTheLiveSystem) {
 // reuses across updates (workspaces, CHOLMOD's symbolic analysis) never carries one update's system
 // into the next.
 TEST(NaturalGradientSolver, ASolverKeptAcrossUpdatesSolvesEachUpdatesSystem) {
-  const std::vector<std::string> methods = {"minres-qlp", "cg",       "minres-qlp-jacobi",
-                                            "cg-jacobi",  "cholesky", "gauss-jordan", "lapack-inverse",
-                                            "cholmod",    "woodbury"};
+  const std::vector<std::string> methods = {"minres-qlp",     "cg",       "minres-qlp-jacobi",
+                                            "cg-jacobi",      "cholesky", "gauss-jordan",
+                                            "lapack-inverse", "cholmod",  "woodbury"};
   std::vector<NaturalGradientSolver> kept;
   for (const auto& m : methods) kept.emplace_back(NaturalGradientSolverOptions{m, 1e-10, 500});
   Trainer t(small("ngdqn-minresqlp"));

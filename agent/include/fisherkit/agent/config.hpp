@@ -3,6 +3,7 @@
 // (algorithm, environment) pair from the paper's selected configurations, command-line overrides
 // by field name, and validation that reports everything wrong before anything runs.
 
+#include "fisherkit/fisher/mlp.hpp"
 #include "fisherkit/solvers/field_table.hpp"
 #include "fisherkit/solvers/solve_method.hpp"
 
@@ -39,6 +40,11 @@ template <>
 struct EnumNames<agent::Algorithm> {
   static constexpr std::pair<agent::Algorithm, std::string_view> values[] = {
       {agent::Algorithm::ngdqn, "ngdqn"}, {agent::Algorithm::dqn, "dqn"}};
+};
+template <>
+struct EnumNames<fisher::Init> {
+  static constexpr std::pair<fisher::Init, std::string_view> values[] = {
+      {fisher::Init::glorot, "glorot"}, {fisher::Init::normal, "normal"}};
 };
 template <>
 struct EnumNames<agent::ExplorationKind> {
@@ -90,6 +96,7 @@ struct Config {
   // Q-network (ngdqn.md §5: CartPole [64], Acrobot [64, 64], LunarLander [256, 128]).
   std::vector<int> hidden_layers{64};
   std::string activation = "tanh";
+  fisher::Init init = fisher::Init::glorot;
 
   // TD learning.
   double gamma = 1.0;
@@ -146,6 +153,9 @@ struct Config {
               "hidden layer widths (at most 2^29 parameters: a run keeps 4 vectors of them, 2^31 "
               "values)"),
         field("activation", &C::activation, "hidden activation: tanh or relu (linear head)"),
+        field("init", &C::init,
+              "weight initialisation, biases zero: glorot (uniform, Lasagne's default) or normal "
+              "(N(0, 1): the inversion study's paper regime, ngdqn.md §9)"),
         field("gamma", &C::gamma, closed(0, 1),
               "discount (Baselines' default, the paper's App. A)"),
         field("bootstrap_on_truncated", &C::bootstrap_on_truncated,
