@@ -1,5 +1,6 @@
 #include "fisherkit/bench/run_json.hpp"
 
+#include "fisherkit/bench/regime.hpp"
 #include "fisherkit/bench/run_info.hpp"
 #include "fisherkit/fisher/build_json.hpp"
 
@@ -16,14 +17,18 @@ namespace fisherkit::bench {
 namespace {
 // What run_json writes besides the settings.
 constexpr std::string_view kInfoKeys[] = {
-    "tool",         "reference_step", "timing",           "method_schedule", "cross_check",
-    "updates",      "wall_seconds",   "cpu_model",        "blas_threads",    "git_revision",
-    "library_versions", "build"};
+    "tool",         "reference_step", "timing",           "method_schedule",
+    "cross_check",  "updates",        "wall_seconds",     "cpu_model",
+    "blas_threads", "git_revision",   "library_versions", "build"};
 
 // Settings that run.json files written before them lack; such a file reads as the defaults.
 constexpr std::string_view kLaterSettings[] = {"cross_check_max_params",
-                                               "dense_every_update_max_params", "dense_every",
-                                               "dense_max_params", "memory_budget_gib"};
+                                               "dense_every_update_max_params",
+                                               "dense_every",
+                                               "dense_max_params",
+                                               "memory_budget_gib",
+                                               "regime",
+                                               "init"};
 
 constexpr double kBytesPerGib = 1024.0 * 1024.0 * 1024.0;
 }  // namespace
@@ -106,6 +111,18 @@ RunSettings run_settings_from_json(const nlohmann::json& j) {
   if (!errors.empty()) throw std::invalid_argument("run.json: " + errors.front());
   if (s.mode != "train" && s.mode != "replay")
     throw std::invalid_argument("run.json: mode must be train or replay, not '" + s.mode + "'");
+  try {
+    (void)find_regime(s.regime);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("run.json: ") + e.what());
+  }
+  if (s.init != "unknown") {
+    try {
+      (void)fisher::init_from_string(s.init);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("run.json: init: ") + e.what() + " or \"unknown\"");
+    }
+  }
   return s;
 }
 

@@ -4,7 +4,9 @@
 // (F + d I) x = g with every method against the exact reference step; or it does the same on a
 // recorded run (--replay FILE.h5). --env runs it on the preset's network for another of the
 // paper's environments (Acrobot-v1's 6-64-64-3, LunarLander-v2's 8-256-128-4), with that
-// environment's default episodes and --every. Writes per_update.csv, eigen.csv, run.json,
+// environment's default episodes and --every. --regime paper runs CartPole-v0's study in the
+// paper's Figure 3 regime (bench/regime.hpp: N(0, 1) weights, Krylov methods capped at 4
+// iterations). Writes per_update.csv, eigen.csv, run.json,
 // fisher.h5 (live runs) and, through the analysis library, summary.json, summary.md and the
 // figures.
 //
@@ -17,6 +19,7 @@
 #include <fisherkit/analysis/errors.hpp>
 #include <fisherkit/analysis/inversion.hpp>
 #include <fisherkit/bench/inversion_study.hpp>
+#include <fisherkit/bench/regime.hpp>
 #include <fisherkit/bench/replay.hpp>
 #include <fisherkit/bench/run_json.hpp>
 #include <fisherkit/bench/study_files.hpp>
@@ -45,6 +48,8 @@ struct Cli {
   std::optional<int> episodes;
   std::optional<std::string> env;
   std::optional<std::string> stepper;
+  std::optional<std::string> regime;
+  std::optional<std::string> init;
   std::optional<double> damping;
   std::optional<double> solver_rtol;
   std::optional<int> maxit;
@@ -102,6 +107,22 @@ CLI::Validator in_range(const solvers::Interval& range) {
       range.describe());
 }
 
+/// A CLI11 check that the text is a name `parse` accepts (it throws std::invalid_argument
+/// naming the accepted ones otherwise).
+template <class Parse>
+CLI::Validator named(std::string description, Parse parse) {
+  return CLI::Validator(
+      [parse](std::string& text) -> std::string {
+        try {
+          (void)parse(text);
+          return "";
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+      },
+      std::move(description));
+}
+
 /// Bad options or input: reported with exit status 2 before anything is written.
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -144,10 +165,15 @@ void announce(const bench::StudyPlan& plan) {
 
 // --- live training -------------------------------------------------------------------------
 
+// Precedence: the preset, then the regime's settings, then the options given explicitly.
 agent::Config live_config(const Cli& cli) {
   const std::string env = cli.env.value_or("CartPole-v0");
   agent::Config c = agent::make_preset("ngdqn-cg", env);
   c.episodes = cli.episodes.value_or(study_defaults(env).episodes);
+  const bench::Regime& regime = bench::find_regime(cli.regime.value_or("default"));
+  c.init = regime.init;
+  if (regime.maxit) c.solver_maxit = *regime.maxit;
+  if (cli.init) c.init = fisher::init_from_string(*cli.init);
   if (cli.stepper) c.solver = *cli.stepper;
   if (cli.damping) c.damping = *cli.damping;
   if (cli.solver_rtol) c.solver_rtol = *cli.solver_rtol;
@@ -161,6 +187,7 @@ bench::RunSettings settings_of(const agent::Config& c, const Cli& cli, const fis
   bench::RunSettings s;
   s.mode = "train";
   s.preset = c.preset;
+  s.regime = cli.regime.value_or("default");
   s.env = c.env;
   s.episodes = c.episodes;
   s.stepper = c.solver;
@@ -171,6 +198,7 @@ bench::RunSettings settings_of(const agent::Config& c, const Cli& cli, const fis
   s.every = cli.every.value_or(study_defaults(c.env).every);
   s.layers = net.spec().layers;
   s.activation = std::string(fisher::to_string(net.spec().activation));
+  s.init = std::string(fisher::to_string(c.init));
   s.batch_size = c.batch_size;
   s.memory_size = c.memory_size;
   s.learning_rate = c.learning_rate;
@@ -274,6 +302,9 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   settings.every = cli.every.value_or(1);
   budget_settings(cli, recorded ? *recorded : bench::RunSettings{}, settings);
   settings.preset = recorded ? recorded->preset : std::string("ngdqn-cg");
+  // The regime and init the log was trained with; a log from `ngdqn train` does not say its init.
+  settings.regime = recorded ? recorded->regime : std::string("default");
+  settings.init = recorded ? recorded->init : std::string("unknown");
   settings.batch_size = recorded ? recorded->batch_size : 0;
   settings.memory_size = recorded ? recorded->memory_size : 0;
   settings.learning_rate = recorded ? recorded->learning_rate : 0.0;
@@ -340,12 +371,24 @@ int main(int argc, char** argv) {
   auto* stepper =
       app.add_option("--stepper", cli.stepper,
                      "Solver that steps the agent (default cg): " + solvers::method_list());
+  auto* regime =
+      app.add_option(
+             "--regime", cli.regime,
+             "A named bundle of settings, recorded in run.json (default: default). Explicit "
+             "options (--init, --maxit, --solver-rtol, ...) override it. " +
+                 bench::describe_regimes())
+          ->check(named(bench::regime_names(), bench::find_regime));
+  auto* init = app.add_option("--init", cli.init,
+                              "The agent's weight initialisation, biases zero: glorot (Glorot "
+                              "uniform) or normal (N(0, 1)) (default: the regime's)")
+                   ->check(named("glorot, normal", fisher::init_from_string));
   auto* damping = app.add_option("--damping", cli.damping, "Fixed damping d (default: preset's, 6)")
                       ->check(CLI::PositiveNumber);
   app.add_option("--solver-rtol", cli.solver_rtol,
                  "Relative tolerance of the Krylov solvers, live and compared (default 1e-4)")
       ->check(in_range(solvers::KrylovSettings::rtol_range));
-  app.add_option("--maxit", cli.maxit, "Iteration cap of the Krylov solvers (default 50)")
+  app.add_option("--maxit", cli.maxit,
+                 "Iteration cap of the Krylov solvers (default 50; --regime paper: 4)")
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", cli.seed,
                  "Seed of the run and the estimators' start vectors (default 0)");
@@ -386,7 +429,8 @@ int main(int argc, char** argv) {
                  "For every method, live and compared (recorded in run.json): " +
                      std::string(solvers::BlasSettings::threads_doc))
       ->check(in_range(solvers::BlasSettings::threads_range));
-  for (auto* o : {episodes, env, stepper, damping}) replay->excludes(o);
+  // A replay's regime and init are the logged run's (run.json beside the log).
+  for (auto* o : {episodes, env, stepper, damping, regime, init}) replay->excludes(o);
 
   try {
     app.parse(argc, argv);

@@ -15,6 +15,9 @@ endforeach()
 # The end-to-end tests run the tools (and a short `ngdqn train`): build them first.
 add_dependencies(bench_bench_inversion bench_inversion ngdqn)
 add_dependencies(bench_bench_inversion_scale bench_inversion)
+# The regime test checks the logged θ₀ against the agent's init stream (agent::stream_seed).
+add_dependencies(bench_bench_inversion_regime bench_inversion)
+target_link_libraries(bench_bench_inversion_regime PRIVATE fisherkit::agent)
 if(TARGET bench_solvers)
   add_dependencies(bench_bench_solvers bench_solvers ngdqn)
   add_dependencies(bench_benchmark_suites bench_solvers bench_fisher bench_envs)

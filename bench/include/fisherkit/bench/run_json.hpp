@@ -22,6 +22,7 @@ namespace fisherkit::bench {
 struct RunSettings {
   std::string mode = "train";
   std::string preset = "ngdqn-cg";
+  std::string regime = "default";
   std::string env = "CartPole-v0";
   int episodes = 100;
   std::string stepper = "cg";
@@ -33,6 +34,7 @@ struct RunSettings {
   std::string replay;
   std::vector<int> layers;
   std::string activation;
+  std::string init = "glorot";
   int batch_size = 0;
   int memory_size = 0;
   double learning_rate = 0;
@@ -50,6 +52,8 @@ struct RunSettings {
     return std::tuple{
         field("mode", &R::mode, "train (live NGDQN) or replay (a Fisher log)"),
         field("preset", &R::preset, "the agent preset the run trained with"),
+        field("regime", &R::regime,
+              "the named bundle of settings the run started from (regime.hpp: default, paper)"),
         field("env", &R::env, "environment id"),
         field("episodes", &R::episodes, at_least(1), "training episodes (replay: of the log)"),
         field("stepper", &R::stepper, "the solve method that stepped the agent"),
@@ -61,6 +65,9 @@ struct RunSettings {
         field("replay", &R::replay, "the log replayed (mode replay only)"),
         field("layers", &R::layers, at_least(1), "the Q-network's layer sizes, e.g. [4, 64, 2]"),
         field("activation", &R::activation, "hidden activation"),
+        field("init", &R::init,
+              "the agent's weight initialisation: glorot or normal (unknown: a replayed log "
+              "without a run.json)"),
         field("batch_size", &R::batch_size, at_least(0), "minibatch size n"),
         field("memory_size", &R::memory_size, at_least(0), "replay memory capacity"),
         field("learning_rate", &R::learning_rate, at_least(0), "the agent's initial step size"),
@@ -91,7 +98,8 @@ nlohmann::ordered_json run_json(const RunSettings& settings, const StudyPlan& pl
 
 /// Reads the settings back from a run.json: every setting must be present with its type and in
 /// its range ("replay" only in replay mode), and every other key must be one run_json writes.
-/// The budget settings, which runs before them did not write, take their defaults when absent.
+/// The budget settings, regime and init, which runs before them did not write, take their
+/// defaults when absent; regime must be a known one and init glorot, normal or unknown.
 /// Throws std::invalid_argument naming the key otherwise.
 RunSettings run_settings_from_json(const nlohmann::json& j);
 
