@@ -89,23 +89,56 @@ std::string figure_title(const InversionData& data) {
   return title + " (" + std::to_string(data.eigen.size()) + " updates)";
 }
 
+// A band of the paper's Figure 3, shaded under a panel's curves.
+struct Shade {
+  Band band;
+  std::string colour;  // "#AARRGGBB"
+  std::string title;
+};
+
+std::string shade_plot(const std::vector<Shade>& shades) {
+  std::string plot;
+  for (const Shade& b : shades) {
+    // The bands are figures read off a plot: four significant digits say all of them.
+    plot += "    'inversion.dat' using \"update\":(" + format_short(b.band.low) + "):(" +
+            format_short(b.band.high) + ") with filledcurves fc rgb " + b.colour +
+            " fs solid noborder title " + gnuplot_string(b.title) + ", \\\n";
+  }
+  return plot;
+}
+
 std::string inversion_script(const InversionData& data, const std::vector<std::string>& methods,
                              std::size_t window) {
   const std::string ma = std::to_string(window) + "-update moving average";
+  // A paper-regime run is drawn against the paper's Figure 3: its bands shaded on the panels,
+  // and the norm ratio and d / λmax, which the paper reports as ranges, as two more panels.
+  const bool paper = is_paper_regime(data);
+  const PaperFigure3& fig3 = kPaperFigure3;
+  const auto index_of = [&](const std::string& method) {
+    return static_cast<std::size_t>(std::find(methods.begin(), methods.end(), method) -
+                                    methods.begin());
+  };
+  const std::string grey = "\"#d8000000\"";
+  const auto shades = [&](std::vector<Shade> bands) {
+    return paper ? bands : std::vector<Shade>{};
+  };
   std::string s;
   s += "  set datafile columnheaders\n";
   s += "  set datafile missing NaN\n";
-  s += "  set multiplot layout 2,2 title " +
-       gnuplot_string(figure_title(data) + "; dots: raw, lines: " + ma + "\n") + " font \",14\"\n";
+  s += std::string("  set multiplot layout ") + (paper ? "3,2" : "2,2") + " title " +
+       gnuplot_string(figure_title(data) + "; dots: raw, lines: " + ma +
+                      (paper ? "; shaded: the paper's Figure 3" : "") + "\n") +
+       " font \",14\"\n";
   s += "  set grid\n  set xlabel \"update\"\n  set key outside top center horizontal samplen 2 "
        "font \",10\"\n  set autoscale xfix\n";
   const auto panel = [&](const std::string& title, const std::string& ylabel, bool log,
-                         const std::string& suffix, bool with_exact) {
+                         const std::string& suffix, bool with_exact,
+                         const std::vector<Shade>& bands) {
     s += "  set title " + gnuplot_string(title) + "\n";
     s += "  set ylabel " + gnuplot_string(ylabel) + "\n";
     s += log ? "  set logscale y\n  set format y \"10^{%L}\"\n"
              : "  unset logscale y\n  set format y \"%g\"\n";
-    std::string plot = "  plot \\\n";
+    std::string plot = "  plot \\\n" + shade_plot(bands);
     std::string lines;
     for (std::size_t i = 0; i < methods.size(); ++i) {
       const std::string col = methods[i] + "_" + suffix;
@@ -126,14 +159,20 @@ std::string inversion_script(const InversionData& data, const std::vector<std::s
     s.erase(s.size() - 4);  // the last ", \\\n"
     s += "\n";
   };
-  panel("(a) step norm ||x||", "||x||", false, "step_norm", true);
+  panel("(a) step norm ||x||", "||x||", false, "step_norm", true,
+        shades({{fig3.krylov_step_norm, faint(index_of("cg"), "c8"), "paper: Krylov"},
+                {fig3.exact_step_norm, grey, "paper: true inverse"}}));
   panel("(b) angle between each step and the exact step", "angle (rad; 0 drawn at 1e-17)", true,
-        "angle", false);
-  panel("(c) time per solve", "seconds", true, "seconds", false);
+        "angle", false, shades({{fig3.angle, grey, "paper: CG, MINRES-QLP"}}));
+  panel(
+      "(c) time per solve", "seconds", true, "seconds", false,
+      shades({{fig3.cg_seconds, faint(index_of("cg"), "c8"), "paper: LinCG"},
+              {fig3.minres_qlp_seconds, faint(index_of("minres-qlp"), "c8"), "paper: MinresQLP"},
+              {fig3.exact_seconds, faint(index_of("gauss-jordan"), "c8"), "paper: true inverse"}}));
   s += "  set title \"(d) largest eigenvalue of F and the damping\"\n";
   s += "  set ylabel \"value\"\n  unset logscale y\n  set format y \"%g\"\n";
   s +=
-      "  plot \\\n"
+      "  plot \\\n" + shade_plot(shades({{fig3.lambda_max, grey, "paper: λ_{max}"}})) +
       "    'inversion.dat' using \"update\":\"lambda_max_exact\" with points pt 7 ps 0.25 lc rgb "
       "\"#b0000000\" notitle, \\\n"
       "    'inversion.dat' using \"update\":\"lambda_max_paper\" with points pt 7 ps 0.25 lc rgb " +
@@ -146,6 +185,32 @@ std::string inversion_script(const InversionData& data, const std::vector<std::s
       " title \"λ_{max} (paper, App. C)\", \\\n"
       "    'inversion.dat' using \"update\":\"damping\" with lines lw 2 lc rgb " +
       solid(0) + " title \"damping d\"\n";
+  if (paper) {
+    const std::vector<std::string> krylov = {"cg", "minres-qlp"};
+    s += "  set title \"(e) step norm over the exact step's, ||x|| / ||x*||\"\n";
+    s += "  set ylabel \"ratio\"\n";
+    s += "  plot \\\n" +
+         shade_plot({{fig3.step_norm_ratio, grey, "paper: 10-15 % shorter (not reproduced)"}});
+    std::string lines;
+    for (const std::string& m : krylov) {
+      const std::size_t i = index_of(m);
+      s += "    'inversion.dat' using \"update\":\"" + m +
+           "_norm_ratio\" with points pt 7 ps 0.25 lc rgb " + faint(i) + " notitle, \\\n";
+      lines += "    'inversion.dat' using \"update\":\"" + m +
+               "_norm_ratio_ma\" with lines lw 2 lc rgb " + solid(i) + " title " +
+               gnuplot_string(m) + ", \\\n";
+    }
+    s += lines;
+    s.erase(s.size() - 4);
+    s += "\n";
+    s += "  set title \"(f) damping over the largest eigenvalue, d / λ_{max}\"\n";
+    s += "  set ylabel \"d / λ_{max}\"\n";
+    s += "  plot \\\n" + shade_plot({{fig3.damping_over_lambda_max, grey, "paper: 5-10 %"}}) +
+         "    'inversion.dat' using \"update\":\"damping_over_lambda_max\" with points pt 7 ps "
+         "0.25 lc rgb \"#b0000000\" notitle, \\\n"
+         "    'inversion.dat' using \"update\":\"damping_over_lambda_max_ma\" with lines lw 2 lc "
+         "rgb \"black\" title \"d / λ_{max}\"\n";
+  }
   s += "  unset multiplot\n";
   return s;
 }
@@ -193,22 +258,29 @@ std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& d
   for (const auto& r : data.per_update) update_set.insert(r.update);
   for (const auto& r : data.eigen) update_set.insert(r.update);
   Table table(std::vector<std::int64_t>(update_set.begin(), update_set.end()));
+  const bool paper = is_paper_regime(data);
+  std::map<std::int64_t, double> exact_by_update;
+  for (const auto& r : data.eigen) exact_by_update[r.update] = r.exact_step_norm;
   for (const auto& method : methods) {
     std::vector<std::int64_t> at;
-    std::vector<double> norm, angle, seconds;
+    std::vector<double> norm, angle, seconds, ratio;
     for (const auto& r : data.per_update) {
       if (r.method != method) continue;
       at.push_back(r.update);
       norm.push_back(r.step_norm);
       angle.push_back(floored(r.angle_to_exact));
       seconds.push_back(positive_or_nan(r.seconds));
+      const auto e = exact_by_update.find(r.update);
+      ratio.push_back(e != exact_by_update.end() && e->second > 0.0 ? r.step_norm / e->second
+                                                                    : std::nan(""));
     }
     table.add(method + "_step_norm", at, norm, window);
     table.add(method + "_angle", at, angle, window);
     table.add(method + "_seconds", at, seconds, window);
+    if (paper) table.add(method + "_norm_ratio", at, ratio, window);
   }
   std::vector<std::int64_t> at;
-  std::vector<double> exact_norm, damping, lambda_exact, lambda_paper;
+  std::vector<double> exact_norm, damping, lambda_exact, lambda_paper, damping_ratio;
   std::vector<double> power_error, lanczos_error, paper_error, power_ops, lanczos_ops, paper_ops;
   const auto error = [](double estimate, double exact) {
     return exact != 0.0 ? floored(std::fabs(estimate - exact) / std::fabs(exact)) : std::nan("");
@@ -219,6 +291,8 @@ std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& d
     damping.push_back(r.damping);
     lambda_exact.push_back(r.lambda_max_exact);
     lambda_paper.push_back(r.lambda_max_paper);
+    damping_ratio.push_back(r.lambda_max_exact > 0.0 ? r.damping / r.lambda_max_exact
+                                                     : std::nan(""));
     power_error.push_back(error(r.lambda_max_power, r.lambda_max_exact));
     lanczos_error.push_back(error(r.lambda_max_lanczos, r.lambda_max_exact));
     paper_error.push_back(error(r.lambda_max_paper, r.lambda_max_exact));
@@ -230,6 +304,7 @@ std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& d
   table.add("damping", at, damping, window, false);
   table.add("lambda_max_exact", at, lambda_exact, window);
   table.add("lambda_max_paper", at, lambda_paper, window);
+  if (paper) table.add("damping_over_lambda_max", at, damping_ratio, window);
 
   Table estimators(at.empty() ? std::vector<std::int64_t>{} : [&] {
     std::vector<std::int64_t> sorted = at;
@@ -249,8 +324,10 @@ std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& d
     written.push_back(out_dir / name);
   };
   write("inversion.dat", table.text());
+  GnuplotOptions inversion_size = gnuplot;
+  if (paper) inversion_size.height = gnuplot.height * 3 / 2;  // a third row of panels
   write("inversion.gp",
-        wrap_png_and_svg("inversion", inversion_script(data, methods, window), gnuplot));
+        wrap_png_and_svg("inversion", inversion_script(data, methods, window), inversion_size));
   write("lambda_max_estimators.dat", estimators.text());
   write("lambda_max_estimators.gp",
         wrap_png_and_svg("lambda_max_estimators", estimator_script(data.eigen.size()), gnuplot));

@@ -34,6 +34,40 @@ void flatten(const Json& j, const std::string& prefix, std::string& out) {
   out += "- `" + prefix + "`: " + (j.is_string() ? j.get<std::string>() : j.dump()) + "\n";
 }
 
+// The paper's band in the unit the row is read in: times in ms, shares in %.
+std::string scaled_band(const Json& band, double scale) {
+  return format_short(number_of(band[0]) * scale) + "–" + format_short(number_of(band[1]) * scale);
+}
+
+std::string paper_figure3_markdown(const Json& p) {
+  const std::string window = std::to_string(p["window"].get<std::size_t>());
+  std::string md = "\n### Against the paper's Figure 3\n\n";
+  md += "Paper: " + p["source"].get<std::string>() + ". Ours: median [Q1, Q3] over the updates, " +
+        "and the range of the " + window + "-update moving average (what the paper plots), with " +
+        "the share of it inside the paper's band. Times in ms.\n\n";
+  md += "| Quantity | paper | ours: median [Q1, Q3] | ours: moving average min–max | in band |\n";
+  md += "|---|---|---|---|---|\n";
+  for (const Json& r : p["rows"]) {
+    const std::string q = r["quantity"].get<std::string>();
+    const double scale = q.rfind("seconds.", 0) == 0 ? 1e3 : 1.0;
+    const Json& ma = r["ours_moving_average"];
+    md += "| " + r["label"].get<std::string>() + " | " + scaled_band(r["paper"], scale) + " | " +
+          cell(r["ours"], scale) + " | " + format_short(number_of(ma["min"]) * scale) + "–" +
+          format_short(number_of(ma["max"]) * scale) + " | " +
+          percent(r["moving_average_fraction_in_paper_band"]) + " |\n";
+  }
+  md += "\nIssue 12's checks (values against their targets):\n\n";
+  md += "| Check | value | target | within |\n|---|---|---|---|\n";
+  for (const Json& c : p["checks"]) {
+    const Json& w = c["within"];
+    md += "| " + c["check"].get<std::string>() + " | " + format_short(number_of(c["value"])) +
+          " | [" + format_short(number_of(c["target"][0])) + ", " +
+          format_short(number_of(c["target"][1])) + "] | " +
+          (w.is_boolean() ? (w.get<bool>() ? "yes" : "no") : "–") + " |\n";
+  }
+  return md;
+}
+
 }  // namespace
 
 std::string inversion_markdown(const Json& summary) {
@@ -129,6 +163,7 @@ std::string inversion_markdown(const Json& summary) {
   md += "\nQuantiles: " + summary["quantile_definition"].get<std::string>() +
         ". Time ratio: the method's median time over Gauss-Jordan's median time in the same "
         "run. Relative error: |estimate − exact| / exact.\n";
+  if (summary.contains("paper_figure3")) md += paper_figure3_markdown(summary["paper_figure3"]);
   return md;
 }
 

@@ -155,6 +155,7 @@ Json inversion_summary(const InversionData& data) {
   estimators["paper"] = estimator_json(data.eigen, &EigenRow::lambda_max_paper,
                                        &EigenRow::paper_operator_applications);
   summary["lambda_max_estimators"] = std::move(estimators);
+  if (is_paper_regime(data)) summary["paper_figure3"] = paper_figure3_comparison(data);
   return summary;
 }
 

@@ -331,6 +331,91 @@ TEST(InversionFigures, DrawsPngAndSvgWithTheirDataAndScripts) {
   EXPECT_THAT(read_file(dir / "inversion.gp"), HasSubstr("\"cg_angle_ma\""));
 }
 
+// The hand-picked study of write_study, recorded as a paper-regime run.
+void write_paper_regime_study(const std::filesystem::path& dir) {
+  write_study(dir);
+  write_file(dir / "run.json",
+             R"({"env": "CartPole-v0", "stepper": "cg", "regime": "paper", "init": "normal",
+                 "maxit": 4})");
+}
+
+const Json& paper_row(const Json& summary, const std::string& quantity) {
+  for (const Json& r : summary["paper_figure3"]["rows"])
+    if (r["quantity"] == quantity) return r;
+  throw std::runtime_error("no row " + quantity);
+}
+
+TEST(InversionPaperRegime, OnlyAPaperRegimeRunGetsTheFigure3Table) {
+  ScratchFolder plain, paper;
+  write_study(plain.path());
+  write_paper_regime_study(paper.path());
+  EXPECT_FALSE(
+      fa::summarize_inversion(plain.path(), tables_only()).summary.contains("paper_figure3"));
+  const auto report = fa::summarize_inversion(paper.path(), tables_only());
+  ASSERT_TRUE(report.summary.contains("paper_figure3"));
+  EXPECT_THAT(report.markdown, HasSubstr("### Against the paper's Figure 3"));
+  EXPECT_THAT(read_file(paper / "summary.md"), HasSubstr("| median λmax | 80 | [60, 100] | yes |"));
+}
+
+TEST(InversionPaperRegime, TabulatesThePapersBandsAgainstOurValuesAndMovingAverages) {
+  ScratchFolder dir;
+  write_paper_regime_study(dir.path());
+  const Json s = fa::summarize_inversion(dir.path(), tables_only()).summary;
+  const Json& lambda = paper_row(s, "lambda_max");
+  EXPECT_EQ(lambda["paper"], Json::array({68.0, 92.0}));
+  EXPECT_DOUBLE_EQ(lambda["ours"]["median"].get<double>(), 80.0);  // of 60, 100, 120, 40
+  // The 100-update moving average over the first updates: 60, 80, 93.3, 80; half in [68, 92].
+  EXPECT_DOUBLE_EQ(lambda["ours_moving_average"]["min"].get<double>(), 60.0);
+  EXPECT_NEAR(lambda["ours_moving_average"]["max"].get<double>(), 280.0 / 3, 1e-12);
+  EXPECT_DOUBLE_EQ(lambda["moving_average_fraction_in_paper_band"].get<double>(), 0.5);
+  const Json& angle = paper_row(s, "angle.cg");
+  EXPECT_NEAR(angle["ours"]["median"].get<double>(), 0.025, 1e-12);
+  EXPECT_DOUBLE_EQ(angle["moving_average_fraction_in_paper_band"].get<double>(), 0.0);
+  EXPECT_NEAR(paper_row(s, "step_norm_ratio.cg")["ours"]["median"].get<double>(), 0.9, 1e-6);
+  EXPECT_NEAR(paper_row(s, "seconds.cg")["ours"]["median"].get<double>(), 0.0025, 1e-12);
+  EXPECT_NEAR(paper_row(s, "seconds.gauss-jordan")["ours"]["median"].get<double>(), 0.035, 1e-12);
+  // No MINRES-QLP rows in this folder: its rows are there, with nothing in them.
+  EXPECT_EQ(paper_row(s, "angle.minres-qlp")["ours"]["count"], 0);
+  EXPECT_TRUE(paper_row(s, "angle.minres-qlp")["ours"]["median"].is_null());
+}
+
+TEST(InversionPaperRegime, ReportsIssue12sChecksAsValuesAgainstTargets) {
+  ScratchFolder dir;
+  write_paper_regime_study(dir.path());
+  const Json checks =
+      fa::summarize_inversion(dir.path(), tables_only()).summary["paper_figure3"]["checks"];
+  ASSERT_EQ(checks.size(), 4u);
+  EXPECT_EQ(checks[0]["check"], "median λmax");
+  EXPECT_DOUBLE_EQ(checks[0]["value"].get<double>(), 80.0);
+  EXPECT_EQ(checks[0]["within"], true);
+  EXPECT_DOUBLE_EQ(checks[1]["value"].get<double>(), 0.75);  // 0.1, 0.06 and 0.05 of 4
+  EXPECT_EQ(checks[1]["within"], true);
+  EXPECT_NEAR(checks[2]["value"].get<double>(), 0.025, 1e-12);  // cg: below 0.03
+  EXPECT_EQ(checks[2]["within"], false);
+  EXPECT_TRUE(checks[3]["value"].is_null());  // no MINRES-QLP
+  EXPECT_TRUE(checks[3]["within"].is_null());
+}
+
+TEST(InversionPaperRegime, TheFigureShadesThePapersBandsAndAddsTheNormRatio) {
+  ASSERT_TRUE(fa::gnuplot_available()) << "gnuplot (Debian gnuplot-nox) is a dependency";
+  ScratchFolder plain, paper;
+  write_study(plain.path());
+  write_paper_regime_study(paper.path());
+  fa::summarize_inversion(plain.path());
+  fa::summarize_inversion(paper.path());
+  const std::string gp = read_file(paper / "inversion.gp");
+  EXPECT_THAT(gp, HasSubstr("layout 3,2"));
+  EXPECT_THAT(gp, HasSubstr(":(0.04):(0.075) with filledcurves"));
+  EXPECT_THAT(gp, HasSubstr(":(68):(92) with filledcurves"));
+  EXPECT_THAT(gp, HasSubstr("\"cg_norm_ratio_ma\""));
+  EXPECT_THAT(gp, HasSubstr("\"damping_over_lambda_max_ma\""));
+  const std::string dat = read_file(paper / "inversion.dat");
+  EXPECT_THAT(dat.substr(0, dat.find('\n')), HasSubstr("cg_norm_ratio_ma"));
+  EXPECT_EQ(read_file(paper / "inversion.png").substr(0, 4), std::string("\x89PNG", 4));
+  EXPECT_THAT(read_file(plain / "inversion.gp"), ::testing::Not(HasSubstr("filledcurves")));
+  EXPECT_THAT(read_file(plain / "inversion.gp"), HasSubstr("layout 2,2"));
+}
+
 TEST(InversionFigures, AMissingGnuplotIsAPlotErrorAndTheTablesAreKept) {
   ScratchFolder dir;
   write_study(dir.path());

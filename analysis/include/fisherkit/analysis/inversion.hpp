@@ -82,11 +82,48 @@ InversionData read_inversion(const std::filesystem::path& folder);
 /// applications; the run's settings under "run"; with the cross-check columns, each method's
 /// Summary of angle_to_cross_check and, under "reference_cross_check", the updates checked and the
 /// Summary of the two references' step difference and λmax relative difference; run.json's
-/// method_schedule and cross_check (which methods did not run at every update, and why).
+/// method_schedule and cross_check (which methods did not run at every update, and why); for a
+/// paper-regime run, "paper_figure3" (paper_figure3_comparison).
 nlohmann::ordered_json inversion_summary(const InversionData& data);
 
+/// A range [low, high] read off a figure.
+struct Band {
+  double low = 0.0;
+  double high = 0.0;
+};
+
+/// The paper's Figure 3 (CartPole-v0, ≈1,650 batches; ngdqn.md §6, read from the PDF figure:
+/// 100-batch moving averages), the bands a paper-regime study is drawn and tabulated against.
+/// The norm ratio is the issue's "10–15 % shorter" (≈ 0.16 / 0.185); the times are per batch on
+/// the authors' machine, not this one.
+struct PaperFigure3 {
+  Band krylov_step_norm{0.15, 0.17};   ///< MINRES-QLP ≈ LinCG
+  Band exact_step_norm{0.175, 0.195};  ///< the true inverse
+  Band step_norm_ratio{0.85, 0.90};    ///< ‖x‖ / ‖x*‖ of the Krylov steps
+  Band angle{0.04, 0.075};             ///< radians, both Krylov methods
+  Band lambda_max{68.0, 92.0};
+  Band damping_over_lambda_max{0.05, 0.10};  ///< §7: "most often between 5% to 10%"
+  Band cg_seconds{1e-3, 2e-3};
+  Band minres_qlp_seconds{5e-3, 10e-3};
+  Band exact_seconds{25e-3, 45e-3};  ///< the true inverse (our gauss-jordan)
+};
+inline constexpr PaperFigure3 kPaperFigure3{};
+
+/// Whether run.json says the study ran in the paper regime (bench_inversion --regime paper).
+bool is_paper_regime(const InversionData& data);
+
+/// The paper-vs-ours table for Figure 3: for λmax, d / λmax and the CG, MINRES-QLP and exact
+/// (reference and Gauss-Jordan) steps' norms, norm ratios, angles and times: the paper's band, our
+/// Summary over the updates, the range of our `window`-update moving average and the fraction of
+/// it inside the band; then the checks of issue 12 as values with their targets (median λmax in
+/// [60, 100]; d / λmax in [5 %, 10 %] on at least 60 % of the updates; median CG and MINRES-QLP
+/// angles in [0.03, 0.09] rad). Methods the folder lacks give null rows.
+nlohmann::ordered_json paper_figure3_comparison(const InversionData& data,
+                                                std::size_t window = 100);
+
 /// The summary as Markdown: a settings list, one table of the methods, the methods not run at every
-/// compared update with their reasons, the cross-check, one table of λmax and damping.
+/// compared update with their reasons, the cross-check, one table of λmax and damping; with
+/// "paper_figure3", the paper-vs-ours table and the checks.
 std::string inversion_markdown(const nlohmann::ordered_json& summary);
 
 /// Writes into `out_dir` the data file inversion.dat and the scripts inversion.gp and
@@ -94,6 +131,8 @@ std::string inversion_markdown(const nlohmann::ordered_json& summary);
 /// inversion.png/.svg (2×2 panels: step norms, angles to the exact step (log), seconds per solve
 /// (log), λmax with the damping, against the update, raw values as dots and `window`-update moving
 /// averages as lines) and lambda_max_estimators.png/.svg (relative error of each estimator, log).
+/// A paper-regime run's figure has the paper's Figure 3 bands shaded on its panels and a fifth
+/// panel, the norm ratio ‖x‖ / ‖x*‖ (3×2 panels).
 /// Returns the files written. PlotError if gnuplot fails.
 std::vector<std::filesystem::path> draw_inversion_figures(const InversionData& data,
                                                           const std::filesystem::path& out_dir,
