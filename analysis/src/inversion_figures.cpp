@@ -186,7 +186,9 @@ std::string inversion_script(const InversionData& data, const std::vector<std::s
       "    'inversion.dat' using \"update\":\"damping\" with lines lw 2 lc rgb " +
       solid(0) + " title \"damping d\"\n";
   if (paper) {
-    const std::vector<std::string> krylov = {"cg", "minres-qlp"};
+    std::vector<std::string> krylov;
+    for (const std::string m : {"cg", "minres-qlp"})
+      if (index_of(m) < methods.size()) krylov.push_back(m);
     s += "  set title \"(e) step norm over the exact step's, ||x|| / ||x*||\"\n";
     s += "  set ylabel \"ratio\"\n";
     s += "  plot \\\n" +

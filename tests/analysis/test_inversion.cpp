@@ -346,7 +346,7 @@ const Json& paper_row(const Json& summary, const std::string& quantity) {
 }
 
 TEST(InversionPaperRegime, OnlyAPaperRegimeRunGetsTheFigure3Table) {
-  ScratchFolder plain, paper;
+  ScratchFolder plain("inversion_plain"), paper("inversion_paper");
   write_study(plain.path());
   write_paper_regime_study(paper.path());
   EXPECT_FALSE(
@@ -398,7 +398,7 @@ TEST(InversionPaperRegime, ReportsIssue12sChecksAsValuesAgainstTargets) {
 
 TEST(InversionPaperRegime, TheFigureShadesThePapersBandsAndAddsTheNormRatio) {
   ASSERT_TRUE(fa::gnuplot_available()) << "gnuplot (Debian gnuplot-nox) is a dependency";
-  ScratchFolder plain, paper;
+  ScratchFolder plain("inversion_plain"), paper("inversion_paper");
   write_study(plain.path());
   write_paper_regime_study(paper.path());
   fa::summarize_inversion(plain.path());
