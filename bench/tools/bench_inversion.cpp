@@ -6,7 +6,9 @@
 // paper's environments (Acrobot-v1's 6-64-64-3, LunarLander-v2's 8-256-128-4), with that
 // environment's default episodes and --every. --damping, --solver-rtol and --maxit take lists:
 // every combination (a setting) is compared on the same systems, and a live run steps with the
-// first of each. Writes per_update.csv, eigen.csv, run.json,
+// first of each. --regime paper runs CartPole-v0's study in the paper's Figure 3 regime
+// (bench/regime.hpp: N(0, 1) weights, Krylov methods capped at 4 iterations). Writes
+// per_update.csv, eigen.csv, run.json,
 // fisher.h5 (live runs) and, through the analysis library, summary.json, summary.md and the
 // figures.
 //
@@ -19,6 +21,7 @@
 #include <fisherkit/analysis/errors.hpp>
 #include <fisherkit/analysis/inversion.hpp>
 #include <fisherkit/bench/inversion_study.hpp>
+#include <fisherkit/bench/regime.hpp>
 #include <fisherkit/bench/replay.hpp>
 #include <fisherkit/bench/run_json.hpp>
 #include <fisherkit/bench/study_files.hpp>
@@ -47,6 +50,8 @@ struct Cli {
   std::optional<int> episodes;
   std::optional<std::string> env;
   std::optional<std::string> stepper;
+  std::optional<std::string> regime;
+  std::optional<std::string> init;
   // The compared settings' axes, as given (comma-separated lists, parsed into `lists`).
   std::optional<std::string> damping;
   std::optional<std::string> solver_rtol;
@@ -104,6 +109,22 @@ CLI::Validator in_range(const solvers::Interval& range) {
         return "must be a number " + range.describe() + ", not '" + text + "'";
       },
       range.describe());
+}
+
+/// A CLI11 check that the text is a name `parse` accepts (it throws std::invalid_argument
+/// naming the accepted ones otherwise).
+template <class Parse>
+CLI::Validator named(std::string description, Parse parse) {
+  return CLI::Validator(
+      [parse](std::string& text) -> std::string {
+        try {
+          (void)parse(text);
+          return "";
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+      },
+      std::move(description));
 }
 
 /// A CLI11 check of a list setting by the settings table (bench::set_list_setting).
@@ -172,10 +193,15 @@ void announce(const bench::StudyPlan& plan) {
 
 // --- live training -------------------------------------------------------------------------
 
+// Precedence: the preset, then the regime's settings, then the options given explicitly.
 agent::Config live_config(const Cli& cli) {
   const std::string env = cli.env.value_or("CartPole-v0");
   agent::Config c = agent::make_preset("ngdqn-cg", env);
   c.episodes = cli.episodes.value_or(study_defaults(env).episodes);
+  const bench::Regime& regime = bench::find_regime(cli.regime.value_or("default"));
+  c.init = regime.init;
+  if (regime.maxit) c.solver_maxit = *regime.maxit;
+  if (cli.init) c.init = fisher::init_from_string(*cli.init);
   if (cli.stepper) c.solver = *cli.stepper;
   // The agent steps with the first setting of the lists.
   if (cli.damping) c.damping = cli.lists.damping.front();
@@ -190,6 +216,7 @@ bench::RunSettings settings_of(const agent::Config& c, const Cli& cli, const fis
   bench::RunSettings s;
   s.mode = "train";
   s.preset = c.preset;
+  s.regime = cli.regime.value_or("default");
   s.env = c.env;
   s.episodes = c.episodes;
   s.stepper = c.solver;
@@ -202,6 +229,7 @@ bench::RunSettings settings_of(const agent::Config& c, const Cli& cli, const fis
   s.every = cli.every.value_or(study_defaults(c.env).every);
   s.layers = net.spec().layers;
   s.activation = std::string(fisher::to_string(net.spec().activation));
+  s.init = std::string(fisher::to_string(c.init));
   s.batch_size = c.batch_size;
   s.memory_size = c.memory_size;
   s.learning_rate = c.learning_rate;
@@ -306,6 +334,9 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
   settings.every = cli.every.value_or(1);
   budget_settings(cli, recorded ? *recorded : bench::RunSettings{}, settings);
   settings.preset = recorded ? recorded->preset : std::string("ngdqn-cg");
+  // The regime and init the log was trained with; a log from `ngdqn train` does not say its init.
+  settings.regime = recorded ? recorded->regime : std::string("default");
+  settings.init = recorded ? recorded->init : std::string("unknown");
   settings.batch_size = recorded ? recorded->batch_size : 0;
   settings.memory_size = recorded ? recorded->memory_size : 0;
   settings.learning_rate = recorded ? recorded->learning_rate : 0.0;
@@ -374,6 +405,17 @@ int main(int argc, char** argv) {
   auto* stepper =
       app.add_option("--stepper", cli.stepper,
                      "Solver that steps the agent (default cg): " + solvers::method_list());
+  auto* regime =
+      app.add_option(
+             "--regime", cli.regime,
+             "A named bundle of settings, recorded in run.json (default: default). Explicit "
+             "options (--init, --maxit, --solver-rtol, ...) override it. " +
+                 bench::describe_regimes())
+          ->check(named(bench::regime_names(), bench::find_regime));
+  auto* init = app.add_option("--init", cli.init,
+                              "The agent's weight initialisation, biases zero: glorot (Glorot "
+                              "uniform) or normal (N(0, 1)) (default: the regime's)")
+                   ->check(named("glorot, normal", fisher::init_from_string));
   // The compared settings: every combination of the three lists; the agent steps with the first.
   app.add_option("--damping", cli.damping,
                  "Fixed damping d (default: preset's, 6). --damping, --solver-rtol and --maxit "
@@ -384,7 +426,7 @@ int main(int argc, char** argv) {
                  "Relative tolerance of the Krylov solvers, live and compared, " +
                      solvers::KrylovSettings::rtol_range.describe() + " (default 1e-4; a list)")
       ->check(list_of("solver_rtol"));
-  app.add_option("--maxit", cli.maxit, "Iteration cap of the Krylov solvers (default 50; a list)")
+  app.add_option("--maxit", cli.maxit, "Iteration cap of the Krylov solvers (default 50; --regime paper: 4; a list)")
       ->check(list_of("maxit"));
   app.add_option("--seed", cli.seed,
                  "Seed of the run and the estimators' start vectors (default 0)");
@@ -425,7 +467,8 @@ int main(int argc, char** argv) {
                  "For every method, live and compared (recorded in run.json): " +
                      std::string(solvers::BlasSettings::threads_doc))
       ->check(in_range(solvers::BlasSettings::threads_range));
-  for (auto* o : {episodes, env, stepper}) replay->excludes(o);
+  // A replay's regime and init are the logged run's (run.json beside the log).
+  for (auto* o : {episodes, env, stepper, regime, init}) replay->excludes(o);
 
   try {
     app.parse(argc, argv);
