@@ -227,7 +227,8 @@ std::string accuracy_cost_data(const InversionData& data, const std::vector<Sett
         ops.push_back(positive_or_nan(r.operator_applications));
         seconds.push_back(positive_or_nan(r.seconds));
         angle.push_back(floored(r.angle_to_exact));
-        const auto e = exact_norm.find({r.update, r.damping});
+        const auto e =
+            std::isfinite(r.damping) ? exact_norm.find({r.update, r.damping}) : exact_norm.end();
         ratio.push_back(e != exact_norm.end() && e->second > 0 ? r.step_norm / e->second
                                                                : std::nan(""));
       }

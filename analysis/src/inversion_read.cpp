@@ -131,6 +131,11 @@ InversionData read_inversion(const std::filesystem::path& folder) {
       row.rtol = per_update.number(r, per_update.column("rtol"));
       row.maxit = per_update.number(r, per_update.column("maxit"));
       row.damping = per_update.number(r, per_update.column("damping"));
+      // Dampings key the pairing with eigen.csv; bench_inversion writes only finite d > 0.
+      if (!(std::isfinite(row.damping) && row.damping > 0)) {
+        throw InputError(per_update.file().string() + ":" + std::to_string(per_update.line(r)) +
+                         ": column 'damping': must be finite and > 0");
+      }
     }
     data.per_update.push_back(std::move(row));
   }
@@ -159,6 +164,10 @@ InversionData read_inversion(const std::filesystem::path& folder) {
     EigenRow row;
     row.update = eigen.integer(r, e_update);
     row.damping = eigen.number(r, e_damping);
+    if (!(std::isfinite(row.damping) && row.damping > 0)) {
+      throw InputError(eigen.file().string() + ":" + std::to_string(eigen.line(r)) +
+                       ": column 'damping': must be finite and > 0");
+    }
     if (const auto [it, fresh] = seen.emplace(std::pair{row.update, row.damping}, eigen.line(r));
         !fresh) {
       throw InputError(eigen.file().string() + ":" + std::to_string(eigen.line(r)) + ": update " +

@@ -53,6 +53,8 @@ Json method_json(const InversionData& data, const std::string& method, const std
     ops.push_back(row.operator_applications);
     seconds.push_back(row.seconds);
     angle_cc.push_back(row.angle_to_cross_check);
+    // A row of an old folder whose update eigen.csv lacks has no damping, and no pair.
+    if (!std::isfinite(row.damping)) continue;
     const Key key{row.update, row.damping};
     if (const auto e = eigen_at.find(key); e != eigen_at.end()) {
       const double exact = e->second->exact_step_norm;
@@ -114,7 +116,8 @@ Json inversion_summary(const InversionData& data) {
   }
   std::map<Key, double> gauss_jordan_seconds;
   for (const auto& row : data.per_update) {
-    if (row.method == "gauss-jordan") gauss_jordan_seconds[{row.update, row.damping}] = row.seconds;
+    if (row.method == "gauss-jordan" && std::isfinite(row.damping))
+      gauss_jordan_seconds[{row.update, row.damping}] = row.seconds;
   }
 
   summary["source"] = {{"folder", data.folder.string()},

@@ -295,6 +295,10 @@ TEST(InversionInput, NamesTheMissingFileOrColumnOrBadValue) {
   EXPECT_THAT(input_error(dir.path()),
               HasSubstr("eigen.csv:3: update 0 at damping 6 already given on line 2"));
   write_study(dir.path());
+  write_file(dir / "eigen.csv", std::string(kEigenHeader) + "0,nan,1,1,1,1,1,1,1,1\n");
+  EXPECT_THAT(input_error(dir.path()),
+              HasSubstr("eigen.csv:2: column 'damping': must be finite and > 0"));
+  write_study(dir.path());
   write_file(dir / "run.json", "{\"env\": ");
   EXPECT_THAT(input_error(dir.path()), HasSubstr("run.json: not valid JSON"));
 }

@@ -84,19 +84,21 @@ TEST(BenchInversionScale, LunarLanderGetsExactAnglesAndSkipsThePxPMethods) {
   const Csv pu = read_csv(out / "per_update.csv");
   const Csv eig = read_csv(out / "eigen.csv");
   ASSERT_GE(eig.rows.size(), 1u);
-  ASSERT_EQ(pu.rows.size(), 3 * eig.rows.size());
-  const std::vector<std::string> methods{"minres-qlp", "cg", "woodbury"};
+  // The methods without a p x p matrix, in registry order.
+  const std::vector<std::string> methods{"minres-qlp", "cg",   "minres-qlp-jacobi",
+                                         "cg-jacobi",  "kfac", "woodbury"};
+  ASSERT_EQ(pu.rows.size(), methods.size() * eig.rows.size());
   for (std::size_t i = 0; i < pu.rows.size(); ++i) {
     const std::string& method = pu.text(i, "method");
     SCOPED_TRACE(method + " row " + std::to_string(i));
-    EXPECT_EQ(method, methods[i % 3]);
+    EXPECT_EQ(method, methods[i % methods.size()]);
     const double angle = pu.number(i, "angle_to_exact");
     ASSERT_TRUE(std::isfinite(angle));
     EXPECT_TRUE(std::isnan(pu.number(i, "angle_to_cross_check")));
     if (method == "woodbury") {
       EXPECT_LT(angle, 1e-8);
       EXPECT_LT(pu.number(i, "relative_residual"), 1e-10);
-    } else {
+    } else if (method != "kfac") {  // K-FAC solves a model of F, not F
       EXPECT_LT(angle, 0.5);
       EXPECT_LE(pu.number(i, "iterations"), 10);
     }
@@ -171,8 +173,9 @@ TEST(BenchInversionScale, TheBudgetsDecisionsAndReasonsReachTheSummary) {
   ASSERT_GE(eig.rows.size(), 3u);
   std::size_t row = 0;
   for (std::size_t u = 0; u < eig.rows.size(); ++u) {
-    std::vector<std::string> expected{"minres-qlp", "cg", "woodbury"};
-    if (u % 2 == 0) expected.insert(expected.begin() + 2, "cholmod");
+    std::vector<std::string> expected{"minres-qlp", "cg",   "minres-qlp-jacobi",
+                                      "cg-jacobi",  "kfac", "woodbury"};
+    if (u % 2 == 0) expected.insert(expected.end() - 1, "cholmod");
     for (const std::string& method : expected) {
       ASSERT_LT(row, pu.rows.size());
       EXPECT_EQ(pu.text(row, "update"), eig.text(u, "update"));

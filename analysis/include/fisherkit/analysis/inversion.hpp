@@ -90,7 +90,8 @@ bool is_krylov_method(const std::string& method);
 /// Reads per_update.csv, eigen.csv (both required, with the columns of the bench_inversion
 /// contract; the cross-check and setting columns are read when present, other extra columns are
 /// ignored) and run.json (optional). InputError naming the file, line and column on anything
-/// missing or malformed, or an (update, damping) listed twice in eigen.csv.
+/// missing or malformed, a damping that is not finite and > 0, or an (update, damping) listed
+/// twice in eigen.csv.
 InversionData read_inversion(const std::filesystem::path& folder);
 
 /// The summary as JSON (see summary.json in the README): for each method the Summary (count,
