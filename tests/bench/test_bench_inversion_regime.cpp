@@ -100,8 +100,11 @@ TEST_F(Regime, TheKrylovSolvesStopAtFourIterations) {
   std::ifstream in(live() / "per_update.csv");
   std::string line;
   std::getline(in, line);
-  ASSERT_EQ(line.substr(0, 69),
-            "update,episode,method,step_norm,angle_to_exact,relative_residual,itera");
+  ASSERT_EQ(line.rfind("update,episode,method,step_norm,angle_to_exact,relative_residual,"
+                       "iterations,",
+                       0),
+            0u)
+      << line;
   int krylov = 0, at_the_cap = 0;
   while (std::getline(in, line)) {
     std::vector<std::string> f;
