@@ -246,9 +246,11 @@ TEST_F(BenchInversionAxes, APlainReplayComparesTheRecordedSettings) {
     ASSERT_EQ(a.header, b.header);
     ASSERT_EQ(a.rows.size(), b.rows.size()) << file;
     for (std::size_t i = 0; i < a.rows.size(); ++i)
-      for (std::size_t c = 0; c < a.header.size(); ++c)
-        if (a.header[c] != "seconds")
+      for (std::size_t c = 0; c < a.header.size(); ++c) {
+        if (a.header[c] != "seconds") {
           EXPECT_EQ(a.rows[i][c], b.rows[i][c]) << file << " row " << i << " " << a.header[c];
+        }
+      }
   }
   EXPECT_EQ(read_json(kRoot / "replay" / "run.json")["settings"],
             read_json(live() / "run.json")["settings"]);

@@ -87,11 +87,12 @@ TEST_F(Regime, RunJsonRecordsTheRegimeItsInitAndItsStoppingRule) {
   const nlohmann::json r = read_json(live() / "run.json");
   EXPECT_EQ(r["regime"], "paper");
   EXPECT_EQ(r["init"], "normal");
-  EXPECT_EQ(r["maxit"], 4);
-  EXPECT_EQ(r["solver_rtol"], 1e-4);  // the cap stops the solves, not the tolerance
+  EXPECT_EQ(r["maxit"], nlohmann::json::array({4}));  // a one-element list (the settings axes)
+  EXPECT_EQ(r["solver_rtol"],
+            nlohmann::json::array({1e-4}));  // the cap stops the solves, not the tolerance
   EXPECT_EQ(r["env"], "CartPole-v0");
   EXPECT_EQ(r["episodes"], 10);
-  EXPECT_EQ(r["damping"], 6.0);
+  EXPECT_EQ(r["damping"], nlohmann::json::array({6.0}));
   EXPECT_EQ(r["stepper"], "cg");
 }
 
@@ -162,7 +163,7 @@ TEST_F(Regime, AReplayKeepsTheRecordedRegime) {
   EXPECT_EQ(r["mode"], "replay");
   EXPECT_EQ(r["regime"], "paper");
   EXPECT_EQ(r["init"], "normal");
-  EXPECT_EQ(r["maxit"], 4);
+  EXPECT_EQ(r["maxit"], nlohmann::json::array({4}));  // a one-element list (the settings axes)
   EXPECT_TRUE(read_json(replay() / "summary.json").contains("paper_figure3"));
 }
 
@@ -176,7 +177,7 @@ TEST(RegimeOptions, ExplicitOptionsOverrideTheRegime) {
   const nlohmann::json j = read_json(dir / "out" / "run.json");
   EXPECT_EQ(j["regime"], "paper");
   EXPECT_EQ(j["init"], "glorot");
-  EXPECT_EQ(j["maxit"], 7);
+  EXPECT_EQ(j["maxit"], nlohmann::json::array({7}));
 }
 
 TEST(RegimeOptions, TheDefaultRegimeIsTodaysStudy) {
@@ -187,7 +188,7 @@ TEST(RegimeOptions, TheDefaultRegimeIsTodaysStudy) {
   const nlohmann::json j = read_json(dir / "out" / "run.json");
   EXPECT_EQ(j["regime"], "default");
   EXPECT_EQ(j["init"], "glorot");
-  EXPECT_EQ(j["maxit"], 50);
+  EXPECT_EQ(j["maxit"], nlohmann::json::array({50}));
   EXPECT_FALSE(read_json(dir / "out" / "summary.json").contains("paper_figure3"));
 }
 
