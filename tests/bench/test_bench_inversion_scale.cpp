@@ -2,6 +2,7 @@
 // angles from the Gram reference for every method that runs and the p x p methods skipped with
 // their reasons; the budget's skip and every-K-th decisions on the CartPole net, written into
 // summary.md and summary.json and reproduced by a replay; the new options' bad values.
+#include <fisherkit/bench/method.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
 
 #include <gtest/gtest.h>
@@ -215,7 +216,7 @@ TEST(BenchInversionScale, TheBudgetsDecisionsAndReasonsReachTheSummary) {
                          (legacy / "out").string());
   ASSERT_EQ(lr.exit_code, 0) << lr.err;
   const Csv all = read_csv(legacy / "out" / "per_update.csv");
-  EXPECT_EQ(all.rows.size(), 6 * eig.rows.size());
+  EXPECT_EQ(all.rows.size(), fisherkit::bench::study_methods().size() * eig.rows.size());
 }
 
 class BadScaleOptions : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
