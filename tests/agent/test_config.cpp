@@ -282,11 +282,11 @@ TEST(ConfigJson, RejectsUnknownAndMissingFields) {
 
 TEST(ConfigInit, IsGlorotByDefaultAndNormalByOverride) {
   Config c = make_preset("ngdqn-cg", "CartPole-v0");
-  EXPECT_EQ(c.init, fisher::Init::glorot);
+  EXPECT_EQ(c.init, fisherkit::fisher::Init::glorot);
   EXPECT_EQ(to_json(c)["init"], "glorot");
   apply_override(c, "init=normal");
-  EXPECT_EQ(c.init, fisher::Init::normal);
-  EXPECT_EQ(config_from_json(to_json(c)).init, fisher::Init::normal);
+  EXPECT_EQ(c.init, fisherkit::fisher::Init::normal);
+  EXPECT_EQ(config_from_json(to_json(c)).init, fisherkit::fisher::Init::normal);
   try {
     apply_override(c, "init=xavier");
     FAIL();
@@ -294,14 +294,14 @@ TEST(ConfigInit, IsGlorotByDefaultAndNormalByOverride) {
     EXPECT_THAT(e.what(), HasSubstr("'xavier'"));
     EXPECT_THAT(e.what(), HasSubstr("glorot, normal"));
   }
-  EXPECT_EQ(c.init, fisher::Init::normal);  // a refused override changes nothing
+  EXPECT_EQ(c.init, fisherkit::fisher::Init::normal);  // a refused override changes nothing
 }
 
 TEST(ConfigInit, AConfigurationWrittenBeforeTheSettingReadsAsGlorot) {
   Config c = make_preset("ngdqn-cg", "CartPole-v0");
   auto j = to_json(c);
   j.erase("init");
-  EXPECT_EQ(config_from_json(j).init, fisher::Init::glorot);
+  EXPECT_EQ(config_from_json(j).init, fisherkit::fisher::Init::glorot);
   j["init"] = "uniform";
   EXPECT_THROW(config_from_json(j), std::invalid_argument);
 }

@@ -143,7 +143,7 @@ TEST(MlpInit, FirstNormalWeightsArePinned) {
 }
 
 TEST(MlpInit, NormalWeightsHaveUnitVarianceAndTheDrawsOfTheSharedNormal) {
-  // 200,800 weights of a fixed seed: the sample moments are fixed numbers; the bounds are some 5
+  // 201,000 weights of a fixed seed: the sample moments are fixed numbers; the bounds are some 5
   // standard errors wide, so they say "N(0, 1)" and not "U(±limit)" (variance 2 / (in + out)).
   const Mlp net({{400, 500, 2}, Activation::relu});
   std::mt19937_64 rng(11), same(11);
