@@ -19,9 +19,11 @@ using namespace fisherkit::solvers::testing;
 namespace {
 
 TEST(BlasThreads, OneThreadUnlessTheEnvironmentOrTheProgramSaysOtherwise) {
-  if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr)
-    GTEST_SKIP() << "OPENBLAS_NUM_THREADS is set: the default is the user's";
-  EXPECT_EQ(blas_threads(), 1);
+  // The default applies only when the user set no OPENBLAS_NUM_THREADS (theirs is kept); what the
+  // program sets applies either way.
+  if (std::getenv("OPENBLAS_NUM_THREADS") == nullptr) {
+    EXPECT_EQ(blas_threads(), 1);
+  }
   set_blas_threads(2);
   EXPECT_EQ(blas_threads(), 2);
   set_blas_threads(1);
