@@ -47,4 +47,37 @@ void gemm_add(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth, const do
                                                          ldc, alpha, blocking, nullptr);
 }
 
+/// The blocking of a one-triangle product: Eigen's triangular kernel packs the whole right-hand
+/// side panel (kc × size), not a kc × nc block, so B's buffer is sized to that.
+class SyrkBlocking : public Eigen::internal::level3_blocking<double, double> {
+ public:
+  SyrkBlocking(Eigen::VectorXd& buffer_a, Eigen::VectorXd& buffer_b, Eigen::Index size,
+               Eigen::Index depth) {
+    Eigen::Index kc = depth, mc = size, nc = size;
+    Eigen::internal::computeProductBlockingSizes<double, double, 1, Eigen::Index>(kc, mc, nc, 1);
+    m_kc = kc;
+    m_mc = mc;
+    m_nc = nc;
+    if (buffer_a.size() < kc * mc) buffer_a.resize(kc * mc);
+    if (buffer_b.size() < kc * size) buffer_b.resize(kc * size);
+    m_blockA = buffer_a.data();
+    m_blockB = buffer_b.data();
+  }
+};
+
+/// The lower triangle of C (size × size, column-major, leading dimension ldc) += alpha · A Aᵀ,
+/// A column-major (size × depth, leading dimension lda); the strict upper triangle is not touched.
+/// Eigen's triangular GEMM on its AVX-512 kernel: about 1.4× OpenBLAS 0.3.21's dsyrk here (Debian's
+/// build runs its Haswell dgemm kernel on this machine) at the Gram's shapes, e.g. 84 against 115
+/// µs for 256 × 64.
+inline void syrk_lower_add(Eigen::Index size, Eigen::Index depth, const double* a, Eigen::Index lda,
+                           double* c, Eigen::Index ldc, double alpha, Eigen::VectorXd& buffer_a,
+                           Eigen::VectorXd& buffer_b) {
+  if (size == 0 || depth == 0) return;
+  SyrkBlocking blocking(buffer_a, buffer_b, size, depth);
+  Eigen::internal::general_matrix_matrix_triangular_product<
+      Eigen::Index, double, Eigen::ColMajor, false, double, Eigen::RowMajor, false, Eigen::ColMajor,
+      1, Eigen::Lower>::run(size, depth, a, lda, a, lda, c, 1, ldc, alpha, blocking);
+}
+
 }  // namespace fisherkit::fisher::detail

@@ -1,6 +1,7 @@
 #include "fisherkit/fisher/jacobian.hpp"
 
 #include "fisherkit/solvers/blas.hpp"
+#include "gemm.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -44,17 +45,19 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
   // order and permuting at the end read half the matrix transposed: three quarters of the time
   // at m = 512.)
   Matrix& hh = ws.gram_hh_;
+  Matrix& hx = ws.gram_hx_;  // hx(i·k + a, j) = hh(i, j): the input Gram's rows, once per output
   Matrix& dd = ws.gram_dd_;
   Matrix& rows = ws.gram_om_;  // the seeds in sample-major order
-  Vector& expanded = ws.gram_column_;
-  gram.setZero(m, m);
+  gram.resize(m, m);
   hh.resize(n, n);
+  hx.resize(m, n);
   dd.resize(m, m);
-  expanded.resize(m);
+  if (L == 1) gram.triangularView<Eigen::Lower>().setZero();
   for (int l = 0; l < L; ++l) {
     const Matrix& h = ws.layer_input(l);
-    hh.setConstant(1.0);  // the bias column of [h; 1]
-    solvers::blas::syrk_lower(solvers::blas::Op::none, 1.0, h, 1.0, hh);
+    hh.triangularView<Eigen::Lower>().setConstant(1.0);  // the bias column of [h; 1]
+    detail::syrk_lower_add(n, h.cols(), h.data(), h.outerStride(), hh.data(), hh.outerStride(), 1.0,
+                           ws.gemm_a_, ws.gemm_b_);
     if (l == L - 1) {
       // Output layer: δ_{ia} = e_a, so G((i,a), (j,b)) gains [a = b] (H Hᵀ + 1)(i, j).
       for (Eigen::Index j = 0; j < n; ++j)
@@ -64,6 +67,12 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
         }
       continue;
     }
+    // Only rows at or below column j·k are read below, i.e. samples i ≥ j.
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double* to = hx.col(j).data();
+      for (Eigen::Index i = j; i < n; ++i)
+        for (Eigen::Index a = 0; a < k; ++a) to[i * k + a] = hh(i, j);
+    }
     const Matrix& seed = ws.output_seed(l);  // row a·n + i
     rows.resize(m, seed.cols());
     for (Eigen::Index o = 0; o < seed.cols(); ++o) {  // column by column: both stay in cache
@@ -72,18 +81,20 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
       for (Eigen::Index a = 0; a < k; ++a)
         for (Eigen::Index i = 0; i < n; ++i) to[i * k + a] = from[a * n + i];
     }
-    solvers::blas::syrk_lower(solvers::blas::Op::none, 1.0, rows, 0.0, dd);
-    for (Eigen::Index j = 0; j < n; ++j) {
-      // (H Hᵀ + 1)(i, j) for i ≥ j, each repeated for the k outputs of sample i.
-      for (Eigen::Index i = j; i < n; ++i) expanded.segment(i * k, k).setConstant(hh(i, j));
-      for (Eigen::Index b = 0; b < k; ++b) {
-        const Eigen::Index c = j * k + b;
-        gram.col(c).tail(m - c) += dd.col(c).tail(m - c).cwiseProduct(expanded.tail(m - c));
-      }
+    dd.triangularView<Eigen::Lower>().setZero();
+    detail::syrk_lower_add(m, rows.cols(), rows.data(), rows.outerStride(), dd.data(),
+                           dd.outerStride(), 1.0, ws.gemm_a_, ws.gemm_b_);
+    // The first layer assigns the lower triangle, the others add to it: no m × m clearing pass.
+    for (Eigen::Index c = 0; c < m; ++c) {
+      auto term = dd.col(c).tail(m - c).cwiseProduct(hx.col(c / k).tail(m - c));
+      if (l == 0)
+        gram.col(c).tail(m - c) = term;
+      else
+        gram.col(c).tail(m - c) += term;
     }
   }
   // The upper triangle from the lower, in tiles that stay in cache.
-  constexpr Eigen::Index kTile = 64;
+  constexpr Eigen::Index kTile = 16;
   for (Eigen::Index c0 = 0; c0 < m; c0 += kTile)
     for (Eigen::Index r0 = c0; r0 < m; r0 += kTile) {
       const Eigen::Index rows_in = std::min(kTile, m - r0), cols_in = std::min(kTile, m - c0);

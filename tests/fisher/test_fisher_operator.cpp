@@ -2,12 +2,15 @@
 // layer-wise Gram against J Jᵀ, and the LowRankFactor adapter.
 
 #include "fisherkit/fisher/fisher_operator.hpp"
+#include "fisherkit/fisher/jacobian.hpp"
 
 #include "network_cases.hpp"
 
 #include <gtest/gtest.h>
 
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace fisherkit::fisher {
 namespace {
@@ -68,6 +71,29 @@ TEST_P(FisherOperatorTest, LayerwiseGramEqualsJacobianGram) {
   const Matrix expected = j * j.transpose();
   EXPECT_LE(relative_error(g, expected), 1e-12);
   EXPECT_EQ(g, g.transpose());
+}
+
+// Batches large enough for the packed triangular products to block (m = 300 rows, several
+// panels), a network without hidden layer, and one workspace reused across sizes: each Gram is
+// J Jᵀ whatever the previous call left behind.
+TEST(LayerwiseGram, EqualsJacobianGramAtBlockedSizesWithoutHiddenLayersAndOnAReusedWorkspace) {
+  std::mt19937_64 rng(5);
+  MlpWorkspace ws;
+  Matrix g;
+  for (const auto& [layers, n] : std::vector<std::pair<std::vector<int>, int>>{
+           {{5, 40, 30, 3}, 100}, {{3, 2}, 37}, {{4, 9, 2}, 11}, {{5, 40, 30, 3}, 64}}) {
+    const Mlp net({layers, Activation::tanh});
+    const Vector theta = random_params(net, rng);
+    const Matrix states = random_matrix(n, net.inputs(), rng);
+    net.forward(theta, states, ws);
+    Matrix j;
+    output_jacobian(net, theta, ws, j);
+    jacobian_gram(net, theta, ws, g);
+    const Matrix expected = j * j.transpose();
+    EXPECT_LE(relative_error(g, expected), 1e-12)
+        << "network of " << layers.size() << " sizes, n = " << n;
+    EXPECT_EQ(g, g.transpose());
+  }
 }
 
 TEST_P(FisherOperatorTest, FactorIsJacobianWithoutFormingIt) {

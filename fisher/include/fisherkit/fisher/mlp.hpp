@@ -77,11 +77,10 @@ class MlpWorkspace {
   std::vector<Matrix> delta_;  // adjoints (VJP)
   std::vector<Matrix> seed_;   // per-output adjoints (Jacobian, Gram)
   Vector gemm_a_, gemm_b_;     // GEMM packing buffers (see src/gemm.hpp)
-  // jacobian_gram's scratch (the m × m seed Gram, the seeds reordered, the n × n input Gram, a
-  // column): kept, because fresh pages of that size (2 MB at m = 512) cost more to fault in than
-  // the whole Gram takes to compute.
-  Matrix gram_om_, gram_dd_, gram_hh_;
-  Vector gram_column_;
+  // jacobian_gram's scratch (the m × m seed Gram, the seeds reordered, the n × n input Gram and
+  // its rows repeated per output): kept, because fresh pages of that size (2 MB at m = 512) cost
+  // more to fault in than the whole Gram takes to compute.
+  Matrix gram_om_, gram_dd_, gram_hh_, gram_hx_;
 };
 
 class Mlp {

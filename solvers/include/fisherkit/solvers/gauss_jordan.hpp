@@ -27,8 +27,7 @@
 #include "fisherkit/solvers/solve_result.hpp"
 
 #include <algorithm>
-#include <limits>
-#include <string>
+#include <optional>
 #include <vector>
 
 namespace fisherkit::solvers {
@@ -154,35 +153,16 @@ class GaussJordanElimination {
 /// Statuses: solved_rtol, singular, non_finite. Throws std::invalid_argument for a non-square A or
 /// a negative or non-finite damping.
 inline void gauss_jordan_inverse(const Matrix& a, double damping, InverseResult& result) {
-  detail::Stopwatch clock;
-  detail::require_square(a, "gauss_jordan");
-  detail::require_damping(damping, "gauss_jordan");
-  const Eigen::Index n = a.rows();
-  auto fail = [&](Status status, std::string message) {
-    result.inverse.setConstant(n, n, std::numeric_limits<double>::quiet_NaN());
-    result.status = status;
-    result.message = std::move(message);
-    result.seconds = clock.seconds();
-  };
-  if (!a.allFinite())
-    return fail(Status::non_finite, "gauss_jordan: the matrix A has a non-finite entry");
-
-  Matrix& m = result.inverse;
-  m = a;
-  m.diagonal().array() += damping;
-  const double tol = detail::pivot_tolerance(n, n > 0 ? m.cwiseAbs().maxCoeff() : 0.0);
-  detail::GaussJordanElimination elimination(m, tol);
-  if (!elimination.run()) {
-    return fail(Status::singular, "gauss_jordan: A + d I is singular (pivot " +
-                                      detail::format(elimination.failed_pivot) + " in column " +
-                                      std::to_string(elimination.failed_column) +
-                                      " is <= n * eps * max|A + d I| = " + detail::format(tol) +
-                                      ")");
-  }
-  if (!m.allFinite()) return fail(Status::non_finite, "gauss_jordan: the inverse overflowed");
-  result.status = Status::solved_rtol;
-  result.message = "gauss_jordan: inverted";
-  result.seconds = clock.seconds();
+  detail::damped_inverse(
+      "gauss_jordan", a, damping, result,
+      [](Matrix& m, double tolerance) -> std::optional<detail::InversionFailure> {
+        detail::GaussJordanElimination elimination(m, tolerance);
+        if (elimination.run()) return std::nullopt;
+        return detail::InversionFailure{
+            Status::singular,
+            detail::singular_pivot_message("gauss_jordan", elimination.failed_pivot,
+                                           elimination.failed_column, tolerance)};
+      });
 }
 
 inline InverseResult gauss_jordan_inverse(const Matrix& a, double damping = 0) {

@@ -1,10 +1,12 @@
 #pragma once
-// What the explicit-inverse methods (gauss_jordan.hpp, lapack_inverse.hpp) return, and the solve
-// x = (A + d I)⁻¹ b they share.
+// What the explicit-inverse methods (gauss_jordan.hpp, lapack_inverse.hpp) return, the frame of
+// checks and failures around their elimination, and the solve x = (A + d I)⁻¹ b they share.
 
 #include "fisherkit/solvers/detail/exact_checks.hpp"
 #include "fisherkit/solvers/solve_result.hpp"
 
+#include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -19,6 +21,52 @@ struct InverseResult {
 };
 
 namespace detail {
+
+/// A failed elimination: its status and message.
+struct InversionFailure {
+  Status status;
+  std::string message;
+};
+
+/// "<solver>: A + d I is singular (pivot … in column … is <= n * eps * max|A + d I| = …)".
+inline std::string singular_pivot_message(const char* solver, double pivot, Eigen::Index column,
+                                          double tolerance) {
+  return std::string(solver) + ": A + d I is singular (pivot " + format(pivot) + " in column " +
+         std::to_string(column) + " is <= n * eps * max|A + d I| = " + format(tolerance) + ")";
+}
+
+/// (A + d I)⁻¹ into result.inverse by eliminate(m, tolerance), which inverts m = A + d I in place
+/// and returns std::nullopt, or the failure it met. The frame: the checks (square A, damping;
+/// misuse throws std::invalid_argument naming `solver`), non-finite A, the pivot tolerance
+/// n · eps · max|A + d I| (pivot_tolerance), an inverse that overflowed, the timing, and on
+/// failure an inverse of NaN. Statuses: solved_rtol, non_finite, and the eliminator's failures.
+template <class Eliminate>
+void damped_inverse(const char* solver, const Matrix& a, double damping, InverseResult& result,
+                    Eliminate eliminate) {
+  Stopwatch clock;
+  require_square(a, solver);
+  require_damping(damping, solver);
+  const Eigen::Index n = a.rows();
+  auto finish = [&](Status status, std::string message) {
+    if (status != Status::solved_rtol)
+      result.inverse.setConstant(n, n, std::numeric_limits<double>::quiet_NaN());
+    result.status = status;
+    result.message = std::move(message);
+    result.seconds = clock.seconds();
+  };
+  if (!a.allFinite())
+    return finish(Status::non_finite,
+                  std::string(solver) + ": the matrix A has a non-finite entry");
+  Matrix& m = result.inverse;
+  m = a;
+  m.diagonal().array() += damping;
+  const double tolerance = pivot_tolerance(n, n > 0 ? m.cwiseAbs().maxCoeff() : 0.0);
+  if (std::optional<InversionFailure> failed = eliminate(m, tolerance))
+    return finish(failed->status, std::move(failed->message));
+  if (!m.allFinite())
+    return finish(Status::non_finite, std::string(solver) + ": the inverse overflowed");
+  finish(Status::solved_rtol, std::string(solver) + ": inverted");
+}
 
 /// x = (A + d I)⁻¹ b with the inverse that invert(a, d, work) writes into `work` (its storage
 /// reused when the size repeats); when want_inverse is false and b = 0 nothing is inverted.

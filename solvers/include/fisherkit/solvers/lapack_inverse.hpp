@@ -21,8 +21,7 @@
 #include "fisherkit/solvers/solve_result.hpp"
 
 #include <cmath>
-#include <limits>
-#include <string>
+#include <optional>
 #include <vector>
 
 namespace fisherkit::solvers {
@@ -31,43 +30,28 @@ namespace fisherkit::solvers {
 /// Statuses: solved_rtol, singular, non_finite. Throws std::invalid_argument for a non-square A or
 /// a negative or non-finite damping.
 inline void lapack_inverse(const Matrix& a, double damping, InverseResult& result) {
-  detail::Stopwatch clock;
-  detail::require_square(a, "lapack_inverse");
-  detail::require_damping(damping, "lapack_inverse");
-  const Eigen::Index n = a.rows();
-  auto fail = [&](Status status, std::string message) {
-    result.inverse.setConstant(n, n, std::numeric_limits<double>::quiet_NaN());
-    result.status = status;
-    result.message = std::move(message);
-    result.seconds = clock.seconds();
-  };
-  if (!a.allFinite())
-    return fail(Status::non_finite, "lapack_inverse: the matrix A has a non-finite entry");
-
-  Matrix& m = result.inverse;
-  m = a;
-  m.diagonal().array() += damping;
-  const double tol = detail::pivot_tolerance(n, n > 0 ? m.cwiseAbs().maxCoeff() : 0.0);
-  std::vector<int> pivots;
-  lapack::getrf(m, pivots);
-  // A finite matrix of subnormal scale can pass the relative pivot test and still overflow in
-  // the reciprocals of its pivots: NaN in the factors, not a singular matrix.
-  if (!m.allFinite())
-    return fail(Status::non_finite, "lapack_inverse: the LU factorisation overflowed");
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const double pivot = std::abs(m(k, k));
-    if (!(pivot > tol)) {
-      return fail(Status::singular, "lapack_inverse: A + d I is singular (pivot " +
-                                        detail::format(pivot) + " in column " + std::to_string(k) +
-                                        " is <= n * eps * max|A + d I| = " + detail::format(tol) +
-                                        ")");
-    }
-  }
-  if (lapack::getri(m, pivots) != 0 || !m.allFinite())
-    return fail(Status::non_finite, "lapack_inverse: the inverse overflowed");
-  result.status = Status::solved_rtol;
-  result.message = "lapack_inverse: inverted";
-  result.seconds = clock.seconds();
+  detail::damped_inverse(
+      "lapack_inverse", a, damping, result,
+      [](Matrix& m, double tolerance) -> std::optional<detail::InversionFailure> {
+        std::vector<int> pivots;
+        lapack::getrf(m, pivots);
+        // A finite matrix of subnormal scale can pass the relative pivot test and still overflow
+        // in the reciprocals of its pivots: NaN in the factors, not a singular matrix.
+        if (!m.allFinite())
+          return detail::InversionFailure{Status::non_finite,
+                                          "lapack_inverse: the LU factorisation overflowed"};
+        for (Eigen::Index k = 0; k < m.rows(); ++k) {
+          const double pivot = std::abs(m(k, k));
+          if (!(pivot > tolerance))
+            return detail::InversionFailure{
+                Status::singular,
+                detail::singular_pivot_message("lapack_inverse", pivot, k, tolerance)};
+        }
+        if (lapack::getri(m, pivots) != 0)
+          return detail::InversionFailure{Status::non_finite,
+                                          "lapack_inverse: the inverse overflowed"};
+        return std::nullopt;
+      });
 }
 
 inline InverseResult lapack_inverse(const Matrix& a, double damping = 0) {

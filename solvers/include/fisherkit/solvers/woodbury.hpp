@@ -154,7 +154,9 @@ class WoodburySolver {
   std::optional<SolveResult> factorize(double damping) {
     if (factored_damping_ == damping) return std::nullopt;
     factored_damping_.reset();
-    k_ = options_.scale * gram_;
+    // The lower triangle only: dpotrf and dpotrs read no other (half an m × m pass saved).
+    k_.resize(gram_.rows(), gram_.cols());
+    k_.triangularView<Eigen::Lower>() = options_.scale * gram_;
     k_.diagonal().array() += damping;
     const Eigen::Index m = k_.rows();
     const detail::CholeskyPivots pivots = detail::cholesky_in_place(k_);
