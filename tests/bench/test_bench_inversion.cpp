@@ -4,25 +4,21 @@
 #include <fisherkit/fisher/fisher_log.hpp>
 #include <fisherkit/test_support/readme.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
+#include <fisherkit/test_support/shared_runs.hpp>
+#include <fisherkit/test_support/study_outputs.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <iterator>
 #include <map>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,10 +28,12 @@ namespace fs = std::filesystem;
 
 const std::string kTool = std::string(FISHERKIT_BIN_DIR) + "/bench_inversion";
 // One folder per build tree, so test runs of two builds (say, a sanitizer build) never meet.
-const fs::path kRoot =
-    fs::temp_directory_path() /
-    ("fisherkit_test_bench_inversion_" + std::to_string(std::hash<std::string>{}(kTool)));
+const fs::path kRoot = fisherkit::test_support::shared_runs_root("bench_inversion", kTool);
 
+using fisherkit::test_support::Csv;
+using fisherkit::test_support::read_csv;
+using fisherkit::test_support::read_json;
+using fisherkit::test_support::read_text;
 using fisherkit::test_support::ScratchFolder;
 using fisherkit::test_support::ToolRun;
 using fisherkit::test_support::write_file;
@@ -44,60 +42,23 @@ ToolRun run(const std::string& args) {
   return fisherkit::test_support::run_tool("bench_inversion", fisherkit::test_support::words(args));
 }
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    throw std::runtime_error("no column " + name);
-  }
-  double number(std::size_t row, const std::string& name) const {
-    return std::stod(rows[row][column(name)]);
-  }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  for (std::string field; std::getline(in, field, ',');) out.push_back(field);
-  return out;
-}
-
-Csv read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  Csv csv;
-  std::string line;
-  if (std::getline(in, line)) csv.header = split(line);
-  while (std::getline(in, line)) csv.rows.push_back(split(line));
-  return csv;
-}
-
 class BenchInversion : public ::testing::Test {
  protected:
-  // One short run and its replay serve every test. CTest runs each test in its own process,
-  // possibly in parallel: the first process (under a lock) runs the tool and stamps the results
-  // with the tool's modification time; the others reuse them while that stamp is current.
+  // One short run and its replay serve every test (test_support/shared_runs.hpp).
   static void SetUpTestSuite() {
-    fs::create_directories(kRoot);
-    const int fd = ::open((kRoot / "lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ASSERT_GE(fd, 0);
-    ::flock(fd, LOCK_EX);
-    const std::string stamp = std::to_string(fs::last_write_time(kTool).time_since_epoch().count());
-    std::ifstream marker_in(kRoot / "stamp.txt");
-    std::string old_stamp;
-    marker_in >> old_stamp >> live_status >> replay_status;
-    if (!marker_in || old_stamp != stamp) {
-      fs::remove_all(kRoot / "live");
-      fs::remove_all(kRoot / "replay");
-      live_status = run("--episodes 10 --every 5 --seed 3 --out " + live().string()).exit_code;
-      replay_status = run("--replay " + (live() / "fisher.h5").string() + " --no-figures --out " +
-                          (kRoot / "replay").string())
-                          .exit_code;
-      std::ofstream(kRoot / "stamp.txt") << stamp << ' ' << live_status << ' ' << replay_status;
-    }
-    ::flock(fd, LOCK_UN);
-    ::close(fd);
+    const auto status = fisherkit::test_support::run_once_per_build(
+        kRoot, kTool,
+        {{"live",
+          [] {
+            return run("--episodes 10 --every 5 --seed 3 --out " + live().string()).exit_code;
+          }},
+         {"replay", [] {
+            return run("--replay " + (live() / "fisher.h5").string() + " --no-figures --out " +
+                       (kRoot / "replay").string())
+                .exit_code;
+          }}});
+    live_status = status[0];
+    replay_status = status[1];
   }
   static inline int live_status = -1;
   static inline int replay_status = -1;
@@ -111,13 +72,15 @@ TEST_F(BenchInversion, RunsAndWritesTheContractFiles) {
     EXPECT_TRUE(fs::exists(live() / f)) << f;
   }
   EXPECT_EQ(read_csv(live() / "per_update.csv").header,
-            split("update,episode,method,step_norm,angle_to_exact,relative_residual,iterations,"
-                  "operator_applications,seconds,angle_to_cross_check,setting,rtol,maxit,damping"));
+            fisherkit::test_support::split_csv_line(
+                "update,episode,method,step_norm,angle_to_exact,relative_residual,iterations,"
+                "operator_applications,seconds,angle_to_cross_check,setting,rtol,maxit,damping"));
   EXPECT_EQ(read_csv(live() / "eigen.csv").header,
-            split("update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,"
-                  "lambda_max_paper,power_operator_applications,lanczos_operator_applications,"
-                  "paper_operator_applications,exact_step_norm,lambda_max_cross_check,"
-                  "cross_check_step_difference"));
+            fisherkit::test_support::split_csv_line(
+                "update,damping,lambda_max_exact,lambda_max_power,lambda_max_lanczos,"
+                "lambda_max_paper,power_operator_applications,lanczos_operator_applications,"
+                "paper_operator_applications,exact_step_norm,lambda_max_cross_check,"
+                "cross_check_step_difference"));
   std::ifstream in(live() / "run.json");
   const nlohmann::json run = nlohmann::json::parse(in);
   for (const char* key : {"env", "episodes", "stepper", "damping", "solver_rtol", "maxit", "seed",

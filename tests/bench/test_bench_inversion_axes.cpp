@@ -4,22 +4,17 @@
 #include <fisherkit/bench/method.hpp>
 #include <fisherkit/fisher/fisher_log.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
+#include <fisherkit/test_support/shared_runs.hpp>
+#include <fisherkit/test_support/study_outputs.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <functional>
 #include <map>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,10 +23,12 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kTool = std::string(FISHERKIT_BIN_DIR) + "/bench_inversion";
-const fs::path kRoot =
-    fs::temp_directory_path() /
-    ("fisherkit_test_bench_inversion_axes_" + std::to_string(std::hash<std::string>{}(kTool)));
+const fs::path kRoot = fisherkit::test_support::shared_runs_root("bench_inversion_axes", kTool);
 
+using fisherkit::test_support::Csv;
+using fisherkit::test_support::read_csv;
+using fisherkit::test_support::read_json;
+using fisherkit::test_support::read_text;
 using fisherkit::test_support::ScratchFolder;
 using fisherkit::test_support::ToolRun;
 using fisherkit::test_support::write_file;
@@ -44,43 +41,6 @@ ToolRun run(const std::string& args) {
   return fisherkit::test_support::run_tool("bench_inversion", fisherkit::test_support::words(args));
 }
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    throw std::runtime_error("no column " + name);
-  }
-  const std::string& text(std::size_t row, const std::string& name) const {
-    return rows[row][column(name)];
-  }
-  double number(std::size_t row, const std::string& name) const {
-    return std::stod(text(row, name));
-  }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  for (std::string field; std::getline(in, field, ',');) out.push_back(field);
-  return out;
-}
-
-Csv read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  Csv csv;
-  std::string line;
-  if (std::getline(in, line)) csv.header = split(line);
-  while (std::getline(in, line)) csv.rows.push_back(split(line));
-  return csv;
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
 bool iterative(const std::string& method) {
   return fisherkit::bench::find(method)->iterative();
 }
@@ -90,29 +50,27 @@ class BenchInversionAxes : public ::testing::Test {
   // One short live run with lists and two replays of its log serve every test (see
   // test_bench_inversion.cpp for the lock and the stamp).
   static void SetUpTestSuite() {
-    fs::create_directories(kRoot);
-    const int fd = ::open((kRoot / "lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ASSERT_GE(fd, 0);
-    ::flock(fd, LOCK_EX);
-    const std::string stamp = std::to_string(fs::last_write_time(kTool).time_since_epoch().count());
-    std::ifstream marker_in(kRoot / "stamp.txt");
-    std::string old_stamp;
-    marker_in >> old_stamp >> live_status >> replay_status >> relisted_status;
-    if (!marker_in || old_stamp != stamp) {
-      for (const char* f : {"live", "replay", "relisted"}) fs::remove_all(kRoot / f);
-      live_status =
-          run("--episodes 10 --every 5 --seed 5 " + kLists + " --out " + live().string()).exit_code;
-      const std::string log = (live() / "fisher.h5").string();
-      replay_status =
-          run("--replay " + log + " --no-figures --out " + (kRoot / "replay").string()).exit_code;
-      relisted_status = run("--replay " + log + " --damping 0.6 --solver-rtol 1e-6,1e-2 " +
-                            "--no-figures --out " + (kRoot / "relisted").string())
-                            .exit_code;
-      std::ofstream(kRoot / "stamp.txt")
-          << stamp << ' ' << live_status << ' ' << replay_status << ' ' << relisted_status;
-    }
-    ::flock(fd, LOCK_UN);
-    ::close(fd);
+    const std::string log = (live() / "fisher.h5").string();
+    const auto status = fisherkit::test_support::run_once_per_build(
+        kRoot, kTool,
+        {{"live",
+          [] {
+            return run("--episodes 10 --every 5 --seed 5 " + kLists + " --out " + live().string())
+                .exit_code;
+          }},
+         {"replay",
+          [&] {
+            return run("--replay " + log + " --no-figures --out " + (kRoot / "replay").string())
+                .exit_code;
+          }},
+         {"relisted", [&] {
+            return run("--replay " + log + " --damping 0.6 --solver-rtol 1e-6,1e-2 " +
+                       "--no-figures --out " + (kRoot / "relisted").string())
+                .exit_code;
+          }}});
+    live_status = status[0];
+    replay_status = status[1];
+    relisted_status = status[2];
   }
   static inline int live_status = -1;
   static inline int replay_status = -1;

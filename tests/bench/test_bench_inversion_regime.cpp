@@ -6,18 +6,15 @@
 #include <fisherkit/fisher/fisher_log.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
 #include <fisherkit/test_support/scratch_folder.hpp>
+#include <fisherkit/test_support/shared_runs.hpp>
+#include <fisherkit/test_support/study_outputs.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,56 +22,38 @@
 namespace {
 
 namespace fs = std::filesystem;
+using fisherkit::test_support::read_json;
+using fisherkit::test_support::read_text;
 using fisherkit::test_support::ScratchFolder;
 using fisherkit::test_support::ToolRun;
 using ::testing::HasSubstr;
 
 const std::string kTool = std::string(FISHERKIT_BIN_DIR) + "/bench_inversion";
-const fs::path kRoot =
-    fs::temp_directory_path() /
-    ("fisherkit_test_bench_inversion_regime_" + std::to_string(std::hash<std::string>{}(kTool)));
+const fs::path kRoot = fisherkit::test_support::shared_runs_root("bench_inversion_regime", kTool);
 
 ToolRun run(const std::string& args) {
   return fisherkit::test_support::run_tool("bench_inversion", fisherkit::test_support::words(args));
 }
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 class Regime : public ::testing::Test {
  protected:
-  // The run and its replay are shared by the test processes CTest starts, as in
-  // test_bench_inversion.cpp: the first one (under a lock) runs them and stamps the results.
+  // The run and its replay are shared by the test processes CTest starts
+  // (test_support/shared_runs.hpp).
   static void SetUpTestSuite() {
-    fs::create_directories(kRoot);
-    const int fd = ::open((kRoot / "lock").c_str(), O_CREAT | O_RDWR, 0644);
-    ASSERT_GE(fd, 0);
-    ::flock(fd, LOCK_EX);
-    const std::string stamp = std::to_string(fs::last_write_time(kTool).time_since_epoch().count());
-    std::ifstream marker_in(kRoot / "stamp.txt");
-    std::string old_stamp;
-    marker_in >> old_stamp >> live_status >> replay_status;
-    if (!marker_in || old_stamp != stamp) {
-      fs::remove_all(live());
-      fs::remove_all(replay());
-      live_status =
-          run("--regime paper --episodes 10 --every 5 --seed 3 --out " + live().string()).exit_code;
-      replay_status = run("--replay " + (live() / "fisher.h5").string() + " --no-figures --out " +
-                          replay().string())
-                          .exit_code;
-      std::ofstream(kRoot / "stamp.txt") << stamp << ' ' << live_status << ' ' << replay_status;
-    }
-    ::flock(fd, LOCK_UN);
-    ::close(fd);
+    const auto status = fisherkit::test_support::run_once_per_build(
+        kRoot, kTool,
+        {{"live",
+          [] {
+            return run("--regime paper --episodes 10 --every 5 --seed 3 --out " + live().string())
+                .exit_code;
+          }},
+         {"replay", [] {
+            return run("--replay " + (live() / "fisher.h5").string() + " --no-figures --out " +
+                       replay().string())
+                .exit_code;
+          }}});
+    live_status = status[0];
+    replay_status = status[1];
   }
   static inline int live_status = -1;
   static inline int replay_status = -1;

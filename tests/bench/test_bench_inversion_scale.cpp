@@ -4,70 +4,30 @@
 // summary.md and summary.json and reproduced by a replay; the new options' bad values.
 #include <fisherkit/bench/method.hpp>
 #include <fisherkit/test_support/run_tool.hpp>
+#include <fisherkit/test_support/study_outputs.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
 namespace {
 
 namespace fs = std::filesystem;
+using fisherkit::test_support::Csv;
+using fisherkit::test_support::read_csv;
+using fisherkit::test_support::read_json;
+using fisherkit::test_support::read_text;
 using fisherkit::test_support::ScratchFolder;
 using fisherkit::test_support::ToolRun;
 using fisherkit::test_support::write_file;
 
 ToolRun run(const std::string& args) {
   return fisherkit::test_support::run_tool("bench_inversion", fisherkit::test_support::words(args));
-}
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    throw std::runtime_error("no column " + name);
-  }
-  const std::string& text(std::size_t row, const std::string& name) const {
-    return rows[row][column(name)];
-  }
-  double number(std::size_t row, const std::string& name) const {
-    return std::stod(text(row, name));
-  }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  for (std::string field; std::getline(in, field, ',');) out.push_back(field);
-  return out;
-}
-
-Csv read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  Csv csv;
-  std::string line;
-  if (std::getline(in, line)) csv.header = split(line);
-  while (std::getline(in, line)) csv.rows.push_back(split(line));
-  return csv;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 
 // Two episodes, compared at updates 0 and 100, CG capped at 10 iterations to keep the training
