@@ -12,7 +12,8 @@ NaturalGradientStep::NaturalGradientStep(const Config& config, const fisher::Mlp
       beta_(config.fisher_beta),
       adapt_damping_(config.adapt_damping),
       learning_rate_decay_(config.learning_rate_decay),
-      solver_(NaturalGradientSolverOptions{config.solver, config.solver_rtol, config.solver_maxit}),
+      solver_(
+          NaturalGradientSolverOptions{config.solver, {config.solver_rtol, config.solver_maxit}}),
       minibatch_(config),
       grad_(net.num_params()) {}
 

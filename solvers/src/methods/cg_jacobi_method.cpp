@@ -2,7 +2,6 @@
 // every solve: for a Fisher, diag(F) from per-sample Jacobian squares, J never formed. It evens
 // out the scales of the parameters (weights fed by large inputs against biases), which is where
 // F + d I's spread of eigenvalues comes from when d is small.
-#include "fisherkit/solvers/cg.hpp"
 #include "krylov_methods.hpp"
 
 namespace fisherkit::solvers {
@@ -15,11 +14,7 @@ extern constinit const MethodInfo cg_jacobi_method{
     /*singular_ok=*/false,
     /*needs_positive_damping=*/false,
     [](const MethodSettings& s) {
-      return detail::make_krylov<CgWorkspace>(
-          cg_jacobi_method, s, CgOptions{},
-          [](const auto& op, ConstVectorRef b, const CgOptions& options, CgWorkspace& ws,
-             SolveResult& r) { cg(op, b, options, ws, r); },
-          detail::Preconditioning::jacobi);
+      return detail::make_cg(cg_jacobi_method, s, detail::Preconditioning::jacobi);
     }};
 
 }  // namespace fisherkit::solvers

@@ -91,4 +91,14 @@ std::unique_ptr<SolveMethod> make_krylov(const MethodInfo& info, const MethodSet
                                                                    std::move(solve), p);
 }
 
+/// The CG method of `info`'s entry, plain or Jacobi-preconditioned (defined in cg_method.cpp,
+/// shared by the cg and cg-jacobi entries).
+std::unique_ptr<SolveMethod> make_cg(const MethodInfo& info, const MethodSettings& s,
+                                     Preconditioning p);
+
+/// The MINRES-QLP method of `info`'s entry with the settings' MINRES-QLP options (defined in
+/// minres_qlp_method.cpp, shared by the minres-qlp and minres-qlp-jacobi entries).
+std::unique_ptr<SolveMethod> make_minres_qlp(const MethodInfo& info, const MethodSettings& s,
+                                             Preconditioning p);
+
 }  // namespace fisherkit::solvers::detail

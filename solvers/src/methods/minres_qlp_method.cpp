@@ -4,6 +4,20 @@
 
 namespace fisherkit::solvers {
 
+std::unique_ptr<SolveMethod> detail::make_minres_qlp(const MethodInfo& info,
+                                                     const MethodSettings& s,
+                                                     detail::Preconditioning p) {
+  MinresQlpOptions o;
+  if (s.maxxnorm) o.maxxnorm = *s.maxxnorm;
+  if (s.acondlim) o.acondlim = *s.acondlim;
+  if (s.trancond) o.trancond = *s.trancond;
+  return detail::make_krylov<MinresQlpWorkspace>(
+      info, s, std::move(o),
+      [](const auto& op, ConstVectorRef b, const MinresQlpOptions& options, MinresQlpWorkspace& ws,
+         SolveResult& r) { minres_qlp(op, b, options, ws, r); },
+      p);
+}
+
 extern constinit const MethodInfo minres_qlp_method{
     "minres-qlp",
     "MINRES-QLP (Choi, Paige & Saunders 2011): symmetric, indefinite and singular included",
@@ -12,14 +26,7 @@ extern constinit const MethodInfo minres_qlp_method{
     /*singular_ok=*/true,
     /*needs_positive_damping=*/false,
     [](const MethodSettings& s) {
-      MinresQlpOptions o;
-      if (s.maxxnorm) o.maxxnorm = *s.maxxnorm;
-      if (s.acondlim) o.acondlim = *s.acondlim;
-      if (s.trancond) o.trancond = *s.trancond;
-      return detail::make_krylov<MinresQlpWorkspace>(
-          minres_qlp_method, s, std::move(o),
-          [](const auto& op, ConstVectorRef b, const MinresQlpOptions& options,
-             MinresQlpWorkspace& ws, SolveResult& r) { minres_qlp(op, b, options, ws, r); });
+      return detail::make_minres_qlp(minres_qlp_method, s, detail::Preconditioning::none);
     }};
 
 }  // namespace fisherkit::solvers
