@@ -1,8 +1,8 @@
 // bench_solvers: Google Benchmark main with the numerical library versions in the JSON context.
 #include "fisher_log_benchmarks.hpp"
 #include "fisherkit/bench/run_info.hpp"
-#include "fisherkit/solvers/build_info.hpp"
 #include "fisherkit/solvers/blas.hpp"
+#include "fisherkit/solvers/build_info.hpp"
 #include "fisherkit/solvers/versions.hpp"
 #include "system_benchmarks.hpp"
 

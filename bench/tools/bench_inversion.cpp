@@ -426,7 +426,8 @@ int main(int argc, char** argv) {
                  "Relative tolerance of the Krylov solvers, live and compared, " +
                      solvers::KrylovSettings::rtol_range.describe() + " (default 1e-4; a list)")
       ->check(list_of("solver_rtol"));
-  app.add_option("--maxit", cli.maxit, "Iteration cap of the Krylov solvers (default 50; --regime paper: 4; a list)")
+  app.add_option("--maxit", cli.maxit,
+                 "Iteration cap of the Krylov solvers (default 50; --regime paper: 4; a list)")
       ->check(list_of("maxit"));
   app.add_option("--seed", cli.seed,
                  "Seed of the run and the estimators' start vectors (default 0)");

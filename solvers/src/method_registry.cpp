@@ -6,8 +6,8 @@ namespace fisherkit::solvers {
 
 // Each method's entry lives in its own file under methods/.
 extern const MethodInfo minres_qlp_method, cg_method, minres_qlp_jacobi_method, cg_jacobi_method,
-    kfac_method, gauss_jordan_method, lapack_inverse_method, cholesky_method, cholmod_method, woodbury_method,
-    eigen_method;
+    kfac_method, gauss_jordan_method, lapack_inverse_method, cholesky_method, cholmod_method,
+    woodbury_method, eigen_method;
 
 namespace {
 // The registry: one line per method, in the order tables and reports list them (Krylov, then
