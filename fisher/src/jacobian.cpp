@@ -74,7 +74,9 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
         for (Eigen::Index a = 0; a < k; ++a) to[i * k + a] = hh(i, j);
     }
     const Matrix& seed = ws.output_seed(l);  // row a·n + i
-    rows.resize(m, seed.cols());
+    // Grown, never shrunk: the layers' widths differ, and a resize per layer would free and
+    // fault in fresh pages on every call (about 200 KB a step at 8-256-128-4, n = 128).
+    if (rows.rows() != m || rows.cols() < seed.cols()) rows.resize(m, seed.cols());
     for (Eigen::Index o = 0; o < seed.cols(); ++o) {  // column by column: both stay in cache
       const double* from = seed.col(o).data();
       double* to = rows.col(o).data();
@@ -82,7 +84,7 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
         for (Eigen::Index i = 0; i < n; ++i) to[i * k + a] = from[a * n + i];
     }
     dd.triangularView<Eigen::Lower>().setZero();
-    detail::syrk_lower_add(m, rows.cols(), rows.data(), rows.outerStride(), dd.data(),
+    detail::syrk_lower_add(m, seed.cols(), rows.data(), rows.outerStride(), dd.data(),
                            dd.outerStride(), 1.0, ws.gemm_a_, ws.gemm_b_);
     // The first layer assigns the lower triangle, the others add to it: no m × m clearing pass.
     for (Eigen::Index c = 0; c < m; ++c) {
