@@ -16,16 +16,21 @@ enum class Layout { col_major, row_major };
 
 class GemmBlocking : public Eigen::internal::level3_blocking<double, double> {
  public:
+  /// B's packed panel: a kc × nc block for a general product; the whole kc × cols panel for
+  /// Eigen's one-triangle product, which packs all of the right-hand side at once.
+  enum class PanelB { block, whole };
+
   GemmBlocking(Eigen::VectorXd& buffer_a, Eigen::VectorXd& buffer_b, Eigen::Index rows,
-               Eigen::Index cols, Eigen::Index depth) {
+               Eigen::Index cols, Eigen::Index depth, PanelB panel_b = PanelB::block) {
     Eigen::Index kc = depth, mc = rows, nc = cols;
     Eigen::internal::computeProductBlockingSizes<double, double, 1, Eigen::Index>(kc, mc, nc, 1);
     m_kc = kc;
     m_mc = mc;
     m_nc = nc;
+    const Eigen::Index b_cols = panel_b == PanelB::whole ? cols : nc;
     // Grow only: in a training loop the sizes repeat, so this allocates once.
     if (buffer_a.size() < kc * mc) buffer_a.resize(kc * mc);
-    if (buffer_b.size() < kc * nc) buffer_b.resize(kc * nc);
+    if (buffer_b.size() < kc * b_cols) buffer_b.resize(kc * b_cols);
     m_blockA = buffer_a.data();
     m_blockB = buffer_b.data();
   }
@@ -47,24 +52,6 @@ void gemm_add(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth, const do
                                                          ldc, alpha, blocking, nullptr);
 }
 
-/// The blocking of a one-triangle product: Eigen's triangular kernel packs the whole right-hand
-/// side panel (kc × size), not a kc × nc block, so B's buffer is sized to that.
-class SyrkBlocking : public Eigen::internal::level3_blocking<double, double> {
- public:
-  SyrkBlocking(Eigen::VectorXd& buffer_a, Eigen::VectorXd& buffer_b, Eigen::Index size,
-               Eigen::Index depth) {
-    Eigen::Index kc = depth, mc = size, nc = size;
-    Eigen::internal::computeProductBlockingSizes<double, double, 1, Eigen::Index>(kc, mc, nc, 1);
-    m_kc = kc;
-    m_mc = mc;
-    m_nc = nc;
-    if (buffer_a.size() < kc * mc) buffer_a.resize(kc * mc);
-    if (buffer_b.size() < kc * size) buffer_b.resize(kc * size);
-    m_blockA = buffer_a.data();
-    m_blockB = buffer_b.data();
-  }
-};
-
 /// The lower triangle of C (size × size, column-major, leading dimension ldc) += alpha · A Aᵀ,
 /// A column-major (size × depth, leading dimension lda); the strict upper triangle is not touched.
 /// Eigen's triangular GEMM on its AVX-512 kernel: about 1.4× OpenBLAS 0.3.21's dsyrk here (Debian's
@@ -74,7 +61,7 @@ inline void syrk_lower_add(Eigen::Index size, Eigen::Index depth, const double* 
                            double* c, Eigen::Index ldc, double alpha, Eigen::VectorXd& buffer_a,
                            Eigen::VectorXd& buffer_b) {
   if (size == 0 || depth == 0) return;
-  SyrkBlocking blocking(buffer_a, buffer_b, size, depth);
+  GemmBlocking blocking(buffer_a, buffer_b, size, size, depth, GemmBlocking::PanelB::whole);
   Eigen::internal::general_matrix_matrix_triangular_product<
       Eigen::Index, double, Eigen::ColMajor, false, double, Eigen::RowMajor, false, Eigen::ColMajor,
       1, Eigen::Lower>::run(size, depth, a, lda, a, lda, c, 1, ldc, alpha, blocking);

@@ -74,8 +74,8 @@ void jacobian_gram(const Mlp& net, ConstVectorRef theta, MlpWorkspace& ws, Matri
         for (Eigen::Index a = 0; a < k; ++a) to[i * k + a] = hh(i, j);
     }
     const Matrix& seed = ws.output_seed(l);  // row a·n + i
-    // Grown, never shrunk: the layers' widths differ, and a resize per layer would free and
-    // fault in fresh pages on every call (about 200 KB a step at 8-256-128-4, n = 128).
+    // Grown, never shrunk: the layers' widths differ, and a resize per layer would reallocate
+    // it twice on every call.
     if (rows.rows() != m || rows.cols() < seed.cols()) rows.resize(m, seed.cols());
     for (Eigen::Index o = 0; o < seed.cols(); ++o) {  // column by column: both stay in cache
       const double* from = seed.col(o).data();
