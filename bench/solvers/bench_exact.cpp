@@ -20,6 +20,7 @@
 #include "fisherkit/solvers/power_iteration.hpp"
 #include "fisherkit/solvers/rayleigh_ascent.hpp"
 #include "fisherkit/solvers/symmetric_eigen.hpp"
+#include "fisherkit/solvers/symmetric_product.hpp"
 #include "fisherkit/solvers/woodbury.hpp"
 
 #include <benchmark/benchmark.h>
@@ -319,9 +320,10 @@ void BM_FisherFromJacobian(benchmark::State& state) {
   rate_counters(state, pr.data.cols(), p * p * m, timer);
 }
 
-// y = F x with the explicit symmetric F, three ways: Eigen's full GEMV (reads all p² entries),
-// Eigen's selfadjointView<Lower>() product and BLAS dsymv (both read one triangle). The Krylov
-// methods on an explicit matrix (fisher_solve's MatrixSystem) use the fastest.
+// y = F x with the explicit symmetric F, four ways: Eigen's full GEMV (reads all p² entries),
+// Eigen's selfadjointView<Lower>() product, BLAS dsymv and fisherkit's symmetric_product_lower
+// (the last three read one triangle). The Krylov methods on an explicit matrix (fisher_solve's
+// MatrixSystem) use the last, which is the fastest of them here.
 void BM_DenseSymmetricProduct(benchmark::State& state) {
   const Problem& pr = problem(state.range(0), true);
   const Vector x = pr.data.g;
@@ -331,11 +333,16 @@ void BM_DenseSymmetricProduct(benchmark::State& state) {
     switch (kind) {
       case 0: y.noalias() = pr.fisher * x; break;
       case 1: y.noalias() = pr.fisher.selfadjointView<Eigen::Lower>() * x; break;
-      default: fs::blas::symv_lower(1.0, pr.fisher, x, 0.0, y); break;
+      case 2: fs::blas::symv_lower(1.0, pr.fisher, x, 0.0, y); break;
+      default: fs::symmetric_product_lower(pr.fisher, x, y); break;
     }
     benchmark::DoNotOptimize(y.data());
   }
-  state.SetLabel(kind == 0 ? "eigen_full_gemv" : kind == 1 ? "eigen_selfadjoint" : "blas_dsymv");
+  static const std::string ours = "fisherkit (" + std::string(fs::symmetric_product_kernel()) + ")";
+  state.SetLabel(kind == 0   ? "eigen_full_gemv"
+                 : kind == 1 ? "eigen_selfadjoint"
+                 : kind == 2 ? "blas_dsymv"
+                             : ours);
 }
 
 template <class Estimate>
@@ -445,7 +452,7 @@ BENCHMARK(BM_FisherFromJacobian)
     ->MinTime(0.3);
 BENCHMARK(BM_DenseSymmetricProduct)
     ->ArgNames({"p", "kind"})
-    ->ArgsProduct({{450, 4803}, {0, 1, 2}})
+    ->ArgsProduct({{450, 4803}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMicrosecond)
     ->MinTime(0.3);
 BENCHMARK(BM_PowerIteration)

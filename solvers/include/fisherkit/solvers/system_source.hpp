@@ -9,6 +9,7 @@
 
 #include "fisherkit/solvers/blas.hpp"
 #include "fisherkit/solvers/linear_operator.hpp"
+#include "fisherkit/solvers/symmetric_product.hpp"
 
 #include <array>
 #include <stdexcept>
@@ -96,9 +97,9 @@ class MatrixSystem final : public SystemSource {
   bool provides(Input i) const override {
     return i == Input::products || i == Input::matrix || i == Input::diagonal;
   }
-  // dsymv: half the memory traffic of a full GEMV, the product's whole cost (bench_solvers
-  // BM_DenseSymmetricProduct compares it with Eigen's full and selfadjointView products).
-  void apply(ConstVectorRef x, VectorRef y) override { blas::symv_lower(1.0, *a_, x, 0.0, y); }
+  // One triangle: half the memory traffic of a full GEMV, the product's whole cost (bench_solvers
+  // BM_DenseSymmetricProduct compares it with Eigen's full and selfadjointView products and dsymv).
+  void apply(ConstVectorRef x, VectorRef y) override { symmetric_product_lower(*a_, x, y); }
   const Matrix& matrix() override { return *a_; }
   void diagonal(Vector& d) override { d = a_->diagonal(); }
 
