@@ -50,26 +50,24 @@ void expect_product(const Matrix& full, const Vector& x, const Vector& y) {
   }
 }
 
+// A random order-n problem through symmetric_product_lower, against the full product.
+void expect_product_at(Eigen::Index n, std::mt19937_64& rng) {
+  Matrix full;
+  const Matrix a = lower_only(n, rng, full);
+  const Vector x = random_vector(n, rng);
+  Vector y = Vector::Constant(n, kNaN);  // overwritten, never read
+  symmetric_product_lower(a, x, y);
+  expect_product(full, x, y);
+}
+
 TEST(SymmetricProductLower, MatchesTheFullProductAtEveryRemainder) {
   std::mt19937_64 rng(7);
-  for (Eigen::Index n = 1; n <= 41; ++n) {
-    Matrix full;
-    const Matrix a = lower_only(n, rng, full);
-    const Vector x = random_vector(n, rng);
-    Vector y = Vector::Constant(n, kNaN);  // overwritten, never read
-    symmetric_product_lower(a, x, y);
-    expect_product(full, x, y);
-  }
+  for (Eigen::Index n = 1; n <= 41; ++n) expect_product_at(n, rng);
 }
 
 TEST(SymmetricProductLower, MatchesTheFullProductAtTheGoldenSystemsOrder) {
   std::mt19937_64 rng(11);
-  Matrix full;
-  const Matrix a = lower_only(450, rng, full);
-  const Vector x = random_vector(450, rng);
-  Vector y(450);
-  symmetric_product_lower(a, x, y);
-  expect_product(full, x, y);
+  expect_product_at(450, rng);
 }
 
 TEST(SymmetricProductLower, ReadsABlockThroughItsOuterStride) {
@@ -86,12 +84,7 @@ TEST(SymmetricProductLower, ReadsABlockThroughItsOuterStride) {
 
 TEST(SymmetricProductLower, MatchesTheFullProductAboveTheKernelsOrder) {
   std::mt19937_64 rng(23);
-  Matrix full;
-  const Matrix a = lower_only(1031, rng, full);
-  const Vector x = random_vector(1031, rng);
-  Vector y = Vector::Constant(1031, kNaN);
-  symmetric_product_lower(a, x, y);
-  expect_product(full, x, y);
+  expect_product_at(1031, rng);
 }
 
 TEST(SymmetricProductLower, AgreesWithDsymv) {
