@@ -2,7 +2,8 @@
 //
 //   ngdqn train --preset P --env ID [--episodes E] [--seed S] --out DIR [--set key=value]...
 //               [--log-fisher FILE.h5 [--log-every K] [--log-episodes E]] [--checkpoint-every N]
-//   ngdqn train --resume DIR
+//               [--time-budget T]
+//   ngdqn train --resume DIR [--time-budget T]
 //   ngdqn presets
 //   ngdqn config --preset P --env ID [--set key=value]...
 //   ngdqn time-updates [--env ID] [--episodes E] [--seed S]
@@ -22,6 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -46,6 +48,7 @@ struct RunOptions {
   std::int64_t log_every = 1;
   std::int64_t log_episodes = -1;
   std::int64_t checkpoint_every = 0;
+  double time_budget_seconds = 0;
 
   static constexpr auto fields() {
     using fisherkit::solvers::at_least, fisherkit::solvers::field;
@@ -55,7 +58,10 @@ struct RunOptions {
         field("log_episodes", &RunOptions::log_episodes, at_least(-1),
               "log only the first E episodes (-1: all)"),
         field("checkpoint_every", &RunOptions::checkpoint_every, at_least(0),
-              "save checkpoint.bin every N episodes (0: never)")};
+              "save checkpoint.bin every N episodes (0: never)"),
+        field("time_budget_seconds", &RunOptions::time_budget_seconds, at_least(0.0),
+              "stop at the first episode end once the run's training time (across resumes) "
+              "reaches this many seconds (0: no budget)")};
   }
 };
 
@@ -75,7 +81,10 @@ RunOptions run_options_from(const nlohmann::json& j) {
       throw BadInput("run.json: unknown key '" + key + "'");
   RunOptions r;
   try {
-    fisherkit::solvers::fields_from_json(j, r);
+    // A folder from before the budget existed ran without one.
+    nlohmann::json with_defaults = j;
+    if (!with_defaults.contains("time_budget_seconds")) with_defaults["time_budget_seconds"] = 0.0;
+    fisherkit::solvers::fields_from_json(with_defaults, r);
   } catch (const std::invalid_argument& e) {
     throw BadInput(std::string("run.json: ") + e.what());
   }
@@ -97,6 +106,36 @@ void check_run_options(const RunOptions& run) {
   if (run.log_every < 1) throw BadInput("--log-every must be >= 1");
   if (run.log_episodes < -1 || run.log_episodes == 0) throw BadInput("--log-episodes must be >= 1");
   if (run.checkpoint_every < 0) throw BadInput("--checkpoint-every must be >= 0");
+  if (!std::isfinite(run.time_budget_seconds) || run.time_budget_seconds < 0)
+    throw BadInput("--time-budget must be a finite duration >= 0");
+}
+
+// "21600", "21600s", "360m", "6h", "1.5h": seconds. Anything else (a negative or non-finite
+// number, another unit, trailing text) is bad input.
+double parse_duration(const std::string& text) {
+  const auto bad = [&] {
+    return BadInput("--time-budget " + text +
+                    ": expected a duration >= 0 such as 21600, 90s, 360m or 6h");
+  };
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw bad();
+  }
+  const std::string unit = text.substr(used);
+  double scale = 0;
+  if (unit.empty() || unit == "s")
+    scale = 1;
+  else if (unit == "m")
+    scale = 60;
+  else if (unit == "h")
+    scale = 3600;
+  else
+    throw bad();
+  if (!std::isfinite(value) || value < 0) throw bad();
+  return value * scale;
 }
 
 nlohmann::json read_json(const fs::path& p) {
@@ -182,8 +221,12 @@ int train_folder(const fs::path& dir, const Config& config, const RunOptions& ru
   });
 
   const fs::path summary = dir / "summary.json";
+  // The budget counts the run's own training time: the wall clock restored from the checkpoint
+  // plus this session's, so a run resumed after a kill gets what is left of it.
+  const double budget = run.time_budget_seconds;
+  const auto over_budget = [&] { return budget > 0 && trainer.wall_seconds() >= budget; };
   try {
-    while (trainer.episodes_done() < config.episodes) {
+    while (trainer.episodes_done() < config.episodes && !over_budget()) {
       trainer.run_episode();
       // A summary that is never more than a checkpoint interval stale, for runs that get killed.
       if (run.checkpoint_every > 0 && trainer.episodes_done() % run.checkpoint_every == 0)
@@ -198,8 +241,16 @@ int train_folder(const fs::path& dir, const Config& config, const RunOptions& ru
   }
   if (recorder) recorder->close();
   if (bar && !trainer.history().empty()) bar->finish(status_text(trainer.history().back()));
-  const auto s = run_summary(trainer, "completed");
+  const bool stopped = trainer.episodes_done() < config.episodes;
+  // Saved at the stop, so `--resume DIR --time-budget LONGER` continues from exactly here.
+  if (stopped && run.checkpoint_every > 0) trainer.save_checkpoint(checkpoint.string());
+  const auto s = stopped ? run_summary(trainer, "time_budget",
+                                       "stopped at the time budget of " + fmt(budget, "%g") +
+                                           " s after " + std::to_string(trainer.episodes_done()) +
+                                           " of " + std::to_string(config.episodes) + " episodes")
+                         : run_summary(trainer, "completed");
   write_json_file(summary.string(), s);
+  if (stopped) std::fprintf(stderr, "ngdqn: %s\n", s["message"].get<std::string>().c_str());
   std::fprintf(stderr, "ngdqn: %lld episodes, %lld steps, best 100-episode average %s, %.1f s\n",
                static_cast<long long>(trainer.episodes_done()),
                static_cast<long long>(trainer.total_steps()),
@@ -274,6 +325,11 @@ int main(int argc, char** argv) {
                     "log only the first E episodes (default all)");
   train->add_option("--checkpoint-every", run.checkpoint_every,
                     "save DIR/checkpoint.bin every N episodes (default 0: never)");
+  std::string time_budget;
+  train->add_option("--time-budget", time_budget,
+                    "stop at the first episode end after this much training time, counted across "
+                    "resumes: 21600, 90s, 360m, 6h (default: none; with --resume: the recorded "
+                    "one, or this new one)");
   train->add_option("--resume", resume, "continue the run in this folder from its last checkpoint");
   train->add_option("--progress", progress, "auto, bar, plain or none (default auto)");
   train->add_flag("--force", force, "write into a folder that already holds a run");
@@ -345,6 +401,8 @@ int main(int argc, char** argv) {
     // train
     if (progress_mode(progress) == -2 && progress != "none")
       throw BadInput("--progress must be auto, bar, plain or none");
+    std::optional<double> budget;
+    if (!time_budget.empty()) budget = parse_duration(time_budget);
     if (!resume.empty()) {
       if (!preset.empty() || !env.empty() || episodes || seed || !overrides.empty() || !out.empty())
         throw BadInput(
@@ -354,20 +412,27 @@ int main(int argc, char** argv) {
       if (!fs::exists(dir / "config.json")) throw BadInput(dir.string() + " holds no config.json");
       Config c;
       RunOptions r;
+      nlohmann::json recorded;
       try {
         c = config_from_json(read_json(dir / "config.json"));
-        const nlohmann::json recorded = read_json(dir / "run.json");
+        recorded = read_json(dir / "run.json");
         r = run_options_from(recorded);
         warn_if_other_build(dir / "run.json", recorded);
       } catch (const nlohmann::json::exception& e) {
         throw BadInput(dir.string() + ": " + e.what());
       }
+      if (budget) r.time_budget_seconds = *budget;
       check_run_options(r);
+      if (budget) {  // the new budget, and the build that started the run kept as it was
+        recorded["time_budget_seconds"] = r.time_budget_seconds;
+        write_json_file((dir / "run.json").string(), recorded);
+      }
       return train_folder(dir, c, r, true, progress);
     }
     if (preset.empty()) throw BadInput("train needs --preset (or --resume DIR)");
     if (env.empty()) throw BadInput("train needs --env");
     if (out.empty()) throw BadInput("train needs --out DIR");
+    if (budget) run.time_budget_seconds = *budget;
     check_run_options(run);
     if (!run.log_fisher.empty() && !fs::is_directory(fs::absolute(run.log_fisher).parent_path()))
       throw BadInput("--log-fisher " + run.log_fisher + ": no such folder");

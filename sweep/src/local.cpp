@@ -121,7 +121,7 @@ StartResult start_run(const Plan& plan, const PlannedRun& run, const ExecContext
   a.lock_fd = lock_fd;
   a.mode = state.has_config ? "resume" : "fresh";
   const auto args =
-      state.has_config ? resume_arguments(folder) : fresh_arguments(plan, run, folder);
+      state.has_config ? resume_arguments(run, folder) : fresh_arguments(plan, run, folder);
   a.log_fd = ::open((folder / kRunLog).c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (a.log_fd < 0) {
     release();

@@ -146,6 +146,11 @@ Plan make_plan(const Spec& spec) {
                        e != part.episodes_by_env.end())
                 c.episodes = e->second;
               c.seed = seed;
+              if (part.time_budget)
+                run.time_budget_seconds = *part.time_budget;
+              else if (const auto b = part.time_budget_by_env.find(env);
+                       b != part.time_budget_by_env.end())
+                run.time_budget_seconds = b->second;
               for (const auto& [key, src] : combo) {
                 const std::string shown = src.where + " = " + src.value.dump();
                 if (const auto t = type_problem(fields.at(key), src.value); !t.empty()) {
@@ -237,6 +242,10 @@ std::vector<std::string> fresh_arguments(const Plan& plan, const PlannedRun& run
   }
   a.push_back("--checkpoint-every");
   a.push_back(std::to_string(plan.spec.checkpoint_every));
+  if (run.time_budget_seconds > 0) {
+    a.push_back("--time-budget");
+    a.push_back(std::to_string(run.time_budget_seconds));
+  }
   if (plan.spec.log_fisher && run.config.algorithm == agent::Algorithm::ngdqn) {
     a.push_back("--log-fisher");
     a.push_back((folder / "fisher.h5").string());
@@ -251,8 +260,14 @@ std::vector<std::string> fresh_arguments(const Plan& plan, const PlannedRun& run
   return a;
 }
 
-std::vector<std::string> resume_arguments(const fs::path& folder) {
-  return {"train", "--resume", folder.string(), "--progress", "plain"};
+std::vector<std::string> resume_arguments(const PlannedRun& run, const fs::path& folder) {
+  return {"train",
+          "--resume",
+          folder.string(),
+          "--progress",
+          "plain",
+          "--time-budget",
+          std::to_string(run.time_budget_seconds)};
 }
 
 json plan_json(const Plan& plan) {

@@ -106,24 +106,27 @@ struct Checker {
     return out;
   }
 
-  void episodes(const json& v, const std::string& where, SpecPart& part) {
+  // A positive integer for every run, or an object of them per environment ("episodes",
+  // "time_budget").
+  void per_env_integer(const json& v, const std::string& where, std::optional<int>& all,
+                       std::map<std::string, int>& by_env) {
     if (v.is_object()) {
       if (v.empty()) add(where + ": an empty object (give a number or one per environment)");
-      part.episodes.reset();
-      part.episodes_by_env.clear();
+      all.reset();
+      by_env.clear();
       for (const auto& [env, n] : v.items()) {
         if (!contains(agent::preset_envs(), env)) {
           add(where + ": unknown environment '" + env + "' (known: " + join(agent::preset_envs()) +
               ")");
           continue;
         }
-        if (const auto x = integer(n, where + "." + env, 1)) part.episodes_by_env[env] = int(*x);
+        if (const auto x = integer(n, where + "." + env, 1)) by_env[env] = int(*x);
       }
       return;
     }
     if (const auto x = integer(v, where, 1)) {
-      part.episodes = static_cast<int>(*x);
-      part.episodes_by_env.clear();
+      all = static_cast<int>(*x);
+      by_env.clear();
     }
   }
 
@@ -209,7 +212,11 @@ struct Checker {
     if (j.contains("presets"))
       part.presets = names(j["presets"], prefix + "presets", agent::preset_names(), "preset");
     if (j.contains("seeds")) part.seeds = seeds(j["seeds"], prefix + "seeds");
-    if (j.contains("episodes")) episodes(j["episodes"], prefix + "episodes", part);
+    if (j.contains("episodes"))
+      per_env_integer(j["episodes"], prefix + "episodes", part.episodes, part.episodes_by_env);
+    if (j.contains("time_budget"))
+      per_env_integer(j["time_budget"], prefix + "time_budget", part.time_budget,
+                      part.time_budget_by_env);
     // A key in both grid and set of the same block is ambiguous.
     if (j.contains("grid") && j.contains("set") && j["grid"].is_object() && j["set"].is_object()) {
       for (const auto& [key, v] : j["set"].items())
@@ -226,16 +233,26 @@ SpecError::SpecError(std::vector<std::string> problems)
     : std::runtime_error(joined_problems(problems)), problems_(std::move(problems)) {}
 
 const std::vector<std::string>& spec_keys() {
-  static const std::vector<std::string> keys = {
-      "name",       "description", "envs",        "presets", "seeds",
-      "episodes",   "grid",        "set",         "parts",   "checkpoint_every",
-      "log_fisher", "log_every",   "log_episodes"};
+  static const std::vector<std::string> keys = {"name",
+                                                "description",
+                                                "envs",
+                                                "presets",
+                                                "seeds",
+                                                "episodes",
+                                                "time_budget",
+                                                "grid",
+                                                "set",
+                                                "parts",
+                                                "checkpoint_every",
+                                                "log_fisher",
+                                                "log_every",
+                                                "log_episodes"};
   return keys;
 }
 
 const std::vector<std::string>& part_keys() {
-  static const std::vector<std::string> keys = {"description", "envs", "presets", "seeds",
-                                                "episodes",    "grid", "set"};
+  static const std::vector<std::string> keys = {"description", "envs",        "presets", "seeds",
+                                                "episodes",    "time_budget", "grid",    "set"};
   return keys;
 }
 
@@ -321,12 +338,15 @@ Spec parse_spec(const json& j, const std::string& default_name) {
         check.add(where + ": no \"" + std::string(m) + "\"");
     }
   }
-  // Per-environment episodes must name environments the spec runs.
+  // Per-environment episodes and budgets must name environments the spec runs.
+  std::set<std::string> reported;
   for (const auto& part : spec.parts)
-    for (const auto& [env, n] : part.episodes_by_env)
-      if (!spec_envs.count(env)) {
-        check.add("episodes." + env + ": '" + env + "' is not one of the spec's envs");
-        spec_envs.insert(env);  // once
+    for (const auto& [key, by_env] : {std::pair{"episodes", &part.episodes_by_env},
+                                      std::pair{"time_budget", &part.time_budget_by_env}})
+      for (const auto& [env, n] : *by_env) {
+        const std::string where = std::string(key) + "." + env;
+        if (!spec_envs.count(env) && reported.insert(where).second)
+          check.add(where + ": '" + env + "' is not one of the spec's envs");
       }
 
   if (!check.problems.empty()) throw SpecError(check.problems);

@@ -60,7 +60,10 @@ std::string mtime_utc(const fs::path& file) {
 }
 
 std::string progress(const RunFolderState& f, const PlannedRun& run) {
-  return std::to_string(f.episodes_done) + "/" + std::to_string(run.episodes) + " episodes";
+  return std::to_string(f.episodes_done) + "/" + std::to_string(run.episodes) + " episodes" +
+         (f.stopped_at_budget
+              ? " (stopped at its time budget, " + std::to_string(run.time_budget_seconds) + " s)"
+              : "");
 }
 
 }  // namespace
@@ -152,7 +155,14 @@ RunFolderState inspect_run(const fs::path& folder, const PlannedRun& run) {
     s.summary_message = summary->value("message", "");
     const bool all = summary->contains("episodes") && (*summary)["episodes"].is_number_integer() &&
                      (*summary)["episodes"].get<std::int64_t>() == run.episodes;
-    s.completed = s.summary_status == "completed" && all && s.config_difference.empty();
+    // A budget counts only while the spec still asks for it (a raised one resumes the run).
+    const double wall = summary->contains("wall_seconds") && (*summary)["wall_seconds"].is_number()
+                            ? (*summary)["wall_seconds"].get<double>()
+                            : 0.0;
+    s.stopped_at_budget = s.summary_status == "time_budget" && run.time_budget_seconds > 0 &&
+                          wall >= run.time_budget_seconds && s.config_difference.empty();
+    s.completed = (s.summary_status == "completed" && all && s.config_difference.empty()) ||
+                  s.stopped_at_budget;
   }
   {
     const std::string csv = read_text(folder / "episodes.csv");
@@ -325,6 +335,23 @@ std::string status_text(const SweepStatus& st, std::size_t list) {
       }
     }
   }
+  // Done, but short of its episodes: worth seeing without --all.
+  std::size_t budgeted = 0;
+  for (const auto& r : st.runs)
+    budgeted += r.status == RunStatus::done && r.folder.stopped_at_budget;
+  if (budgeted > 0) {
+    o << "\ndone at the time budget (" << budgeted << "):\n";
+    std::size_t shown = 0;
+    for (const auto& r : st.runs) {
+      if (r.status != RunStatus::done || !r.folder.stopped_at_budget) continue;
+      if (list != 0 && shown == list) {
+        o << "  ... and " << budgeted - shown << " more (sweep status --all)\n";
+        break;
+      }
+      ++shown;
+      o << "  " << r.run->name << ": " << r.reason << "\n";
+    }
+  }
   if (!st.queue_error.empty()) o << "\nSlurm: squeue failed: " << st.queue_error << "\n";
   for (const auto& s : st.submissions) {
     o << "\nSlurm submission " << s.number << " (" << s.submitted << "): array job " << s.array_job
@@ -352,6 +379,8 @@ json status_json(const SweepStatus& st) {
               {"reason", r.reason},
               {"episodes_done", r.folder.episodes_done},
               {"episodes", r.run->episodes}};
+    if (r.run->time_budget_seconds > 0) j["time_budget_seconds"] = r.run->time_budget_seconds;
+    if (r.folder.stopped_at_budget) j["stopped_at_budget"] = true;
     if (r.queue) j["slurm_task"] = r.queue->task_id;
     if (r.status == RunStatus::failed) j["log_tail"] = r.log_tail;
     runs.push_back(std::move(j));

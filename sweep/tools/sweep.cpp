@@ -119,6 +119,7 @@ int plan_command(const Plan& plan, const std::string& match, const std::string& 
       for (const auto& o : r->overrides) overrides[o.key] = o.value;
       nlohmann::json j = {{"name", r->name}, {"env", r->env},           {"preset", r->preset},
                           {"seed", r->seed}, {"episodes", r->episodes}, {"overrides", overrides}};
+      if (r->time_budget_seconds > 0) j["time_budget_seconds"] = r->time_budget_seconds;
       const fs::path folder = dir ? run_dir(*dir, *r) : fs::path("runs") / r->name;
       j["folder"] = folder.string();
       j["command"] = fresh_arguments(plan, *r, folder);
@@ -140,6 +141,7 @@ int plan_command(const Plan& plan, const std::string& match, const std::string& 
   for (const auto* r : runs) {
     std::printf("%5zu  %-*s  %6d episodes", ++i, static_cast<int>(width), r->name.c_str(),
                 r->episodes);
+    if (r->time_budget_seconds > 0) std::printf(" or %d s", r->time_budget_seconds);
     if (dir) {
       const auto report = classify(*r, inspect_run(run_dir(*dir, *r), *r), std::nullopt);
       std::printf("  %s: %s", std::string(to_string(report.status)).c_str(), report.reason.c_str());

@@ -104,7 +104,16 @@ INSTANTIATE_TEST_SUITE_P(
                      {"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--episodes", "0"},
                      "episodes"},
         BadInputCase{
-            "flag", {"train", "--preset", "dqn", "--env", "CartPole-v0", "--colour"}, "colour"}),
+            "flag", {"train", "--preset", "dqn", "--env", "CartPole-v0", "--colour"}, "colour"},
+        BadInputCase{"budget_unit",
+                     {"train", "--preset", "dqn", "--env", "CartPole-v0", "--time-budget", "6d"},
+                     "--time-budget 6d: expected a duration >= 0 such as 21600, 90s, 360m or 6h"},
+        BadInputCase{"budget_negative",
+                     {"train", "--preset", "dqn", "--env", "CartPole-v0", "--time-budget=-1h"},
+                     "--time-budget -1h"},
+        BadInputCase{"budget_nan",
+                     {"train", "--preset", "dqn", "--env", "CartPole-v0", "--time-budget", "nan"},
+                     "--time-budget nan"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Ngdqn, ANonFiniteStepStopsWithExitOneAndKeepsTheFiles) {
@@ -220,6 +229,51 @@ TEST(Ngdqn, AKilledRunResumesToTheSameEpisodesAndFisherLog) {
     EXPECT_EQ(sa.solve->x, sb.solve->x) << "snapshot " << i;
     EXPECT_EQ(sa.solve->solver, "minres-qlp");
   }
+}
+
+// --time-budget stops a run at the first episode end past the budget, with the state saved and a
+// summary that says so; the budget counts the run's training time across resumes, so resuming
+// with the same one adds nothing and resuming with a larger one continues from where it stopped.
+// The network is wide enough that the run cannot finish its 400 episodes within the budgets.
+TEST(Ngdqn, ATimeBudgetStopsTheRunResumablyAndALargerOneExtendsIt) {
+  const ScratchFolder scratch("agent_cli");
+  const fs::path dir = scratch / "budget";
+  const auto summary = [&] {
+    std::ifstream s(dir / "summary.json");
+    return nlohmann::json::parse(s);
+  };
+  const auto first =
+      run({"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--episodes", "400", "--seed",
+           "2", "--set", "hidden_layers=256", "--progress", "none", "--checkpoint-every", "1000",
+           "--time-budget", "0.3s", "--out", dir.string()});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_THAT(first.err, HasSubstr("stopped at the time budget of 0.3 s after"));
+  auto s = summary();
+  EXPECT_EQ(s["status"], "time_budget");
+  const auto stopped_at = s["episodes"].get<std::int64_t>();
+  EXPECT_GE(stopped_at, 1);
+  EXPECT_LT(stopped_at, 400);
+  EXPECT_GE(s["wall_seconds"].get<double>(), 0.3);
+  EXPECT_THAT(s["message"].get<std::string>(), HasSubstr(" of 400 episodes"));
+  EXPECT_EQ(lines(dir / "episodes.csv").size(), static_cast<std::size_t>(stopped_at) + 1);
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.bin")) << "the stop saves the state";
+  std::ifstream rj(dir / "run.json");
+  EXPECT_EQ(nlohmann::json::parse(rj)["time_budget_seconds"], 0.3);
+
+  const auto same = run({"train", "--resume", dir.string(), "--progress", "none"});
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_EQ(summary()["episodes"], stopped_at) << "the recorded budget is already spent";
+
+  const auto longer =
+      run({"train", "--resume", dir.string(), "--progress", "none", "--time-budget", "0.9"});
+  ASSERT_EQ(longer.exit_code, 0) << longer.err;
+  s = summary();
+  EXPECT_GT(s["episodes"].get<std::int64_t>(), stopped_at);
+  EXPECT_GE(s["wall_seconds"].get<double>(), 0.9);
+  std::ifstream rj2(dir / "run.json");
+  const auto recorded = nlohmann::json::parse(rj2);
+  EXPECT_EQ(recorded["time_budget_seconds"], 0.9);
+  EXPECT_TRUE(recorded.contains("build")) << "the build that started the run is kept";
 }
 
 // run.json's "build" names the build that trained. --resume reads it: a folder from before the

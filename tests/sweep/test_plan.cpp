@@ -100,8 +100,33 @@ TEST(SweepPlan, ResolvesEachRunAsNgdqnTrainDoes) {
                       "train", "--preset", "dqn-target", "--env", "CartPole-v0", "--episodes", "7",
                       "--seed", "3", "--set", "batch_size=16", "--checkpoint-every", "4",
                       "--progress", "plain", "--force", "--out", "/x/runs/r"}));
-  EXPECT_THAT(fsw::resume_arguments("/x/runs/r"),
-              ElementsAre("train", "--resume", "/x/runs/r", "--progress", "plain"));
+  EXPECT_THAT(
+      fsw::resume_arguments(p.runs[1], "/x/runs/r"),
+      ElementsAre("train", "--resume", "/x/runs/r", "--progress", "plain", "--time-budget", "0"));
+}
+
+// A run with a time budget gets it on every start, and on every resume the spec's value wins over
+// the one its folder recorded: raising it in the spec extends the run.
+TEST(SweepPlan, PassesTheTimeBudgetOnStartAndResume) {
+  const json j = {{"envs", {"CartPole-v0", "LunarLander-v2"}},
+                  {"presets", {"ngdqn-cg"}},
+                  {"seeds", {1}},
+                  {"time_budget", {{"LunarLander-v2", 21600}}}};
+  const auto p = plan_of(j);
+  ASSERT_EQ(p.runs.size(), 2u);
+  EXPECT_EQ(p.runs[0].time_budget_seconds, 0);
+  EXPECT_EQ(p.runs[1].time_budget_seconds, 21600);
+  const auto cartpole = fsw::fresh_arguments(p, p.runs[0], "/r");
+  EXPECT_EQ(std::count(cartpole.begin(), cartpole.end(), "--time-budget"), 0);
+  const auto lunar = fsw::fresh_arguments(p, p.runs[1], "/r");
+  const auto at = std::find(lunar.begin(), lunar.end(), "--time-budget");
+  ASSERT_NE(at, lunar.end());
+  EXPECT_EQ(*(at + 1), "21600");
+  EXPECT_THAT(
+      fsw::resume_arguments(p.runs[1], "/r"),
+      ElementsAre("train", "--resume", "/r", "--progress", "plain", "--time-budget", "21600"));
+  // The folder name does not carry the budget: a rerun with another budget finds the same run.
+  EXPECT_EQ(p.runs[1].name, "LunarLander-v2__ngdqn-cg__seed-1");
 }
 
 TEST(SweepPlan, LogsFisherSnapshotsOfNaturalGradientRunsOnly) {
@@ -179,6 +204,16 @@ TEST(SweepPlan, TheShippedSpecsPlanThePapersRuns) {
   EXPECT_EQ(episodes["Acrobot-v1"], std::set<int>{10000});
   EXPECT_EQ(episodes["LunarLander-v2"], std::set<int>{10000});
   EXPECT_EQ(fig2.runs.front().name, "CartPole-v0__ngdqn-minresqlp__seed-1");
+
+  // The 6-hour LunarLander runs are paper-figure2.json's runs of the same name, with a budget.
+  const auto lunar = shipped("figure2-lunarlander-6h.json");
+  ASSERT_EQ(lunar.runs.size(), 2u);
+  for (const auto& r : lunar.runs) {
+    EXPECT_EQ(r.time_budget_seconds, 6 * 3600);
+    const auto* same = fig2.find(r.name);
+    ASSERT_NE(same, nullptr) << r.name;
+    EXPECT_EQ(same->config_json, r.config_json);
+  }
 
   // Table 3: MinresQLP 3 x 2 x 2 x 2 x 2, LinCG 2 x 2 x 2 (footnote 6), per environment.
   EXPECT_EQ(shipped("paper-grid-ngdqn.json").runs.size(), 4u * (48u + 8u));

@@ -87,6 +87,29 @@ TEST(SweepSpec, EpisodesPerEnvironment) {
   EXPECT_THAT(problems(j), HasSubstr("episodes: expected an integer, got 2.5"));
 }
 
+TEST(SweepSpec, TimeBudgetForEveryRunOrPerEnvironment) {
+  json j = minimal();
+  j["time_budget"] = 3600;
+  EXPECT_EQ(fsw::parse_spec(j).parts[0].time_budget, 3600);
+  j["envs"] = {"CartPole-v0", "LunarLander-v2"};
+  j["time_budget"] = {{"LunarLander-v2", 21600}};
+  const auto spec = fsw::parse_spec(j);
+  EXPECT_FALSE(spec.parts[0].time_budget);
+  EXPECT_EQ(spec.parts[0].time_budget_by_env,
+            (std::map<std::string, int>{{"LunarLander-v2", 21600}}));
+
+  j["time_budget"] = {{"Acrobot-v1", 60}};
+  EXPECT_THAT(problems(j),
+              HasSubstr("time_budget.Acrobot-v1: 'Acrobot-v1' is not one of the spec's envs"));
+  j["time_budget"] = 0;
+  EXPECT_THAT(problems(j), HasSubstr("time_budget: 0 is out of range"));
+  j["time_budget"] = "6h";
+  EXPECT_THAT(problems(j), HasSubstr("time_budget: expected an integer, got \"6h\""));
+  j["time_budget"] = 60;
+  j["parts"] = {{{"envs", {"LunarLander-v2"}}, {"time_budget", {{"LunarLander-v2", -1}}}}};
+  EXPECT_THAT(problems(j), HasSubstr("parts[0].time_budget.LunarLander-v2: -1 is out of range"));
+}
+
 TEST(SweepSpec, RefusesUnknownKeysAndBadValuesNamingEachAtOnce) {
   json j = minimal();
   j["grdi"] = json::object();

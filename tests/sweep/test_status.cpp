@@ -117,6 +117,36 @@ TEST(SweepStatus, InspectsARunFolder) {
   EXPECT_EQ(s.last_attempt->exit_code, 2);
 }
 
+// A run stopped by its time budget is done while the spec asks for that budget, and pending again
+// (to be resumed) once the spec raises it or drops it.
+TEST(SweepStatus, ARunStoppedAtItsTimeBudgetIsDone) {
+  ScratchFolder dir;
+  const auto plan = fsw::make_plan(fsw::parse_spec({{"envs", {"CartPole-v0"}},
+                                                    {"presets", {"dqn"}},
+                                                    {"seeds", {1}},
+                                                    {"episodes", 10},
+                                                    {"time_budget", 60}}));
+  auto run = plan.runs.at(0);
+  const auto folder = dir / run.name;
+  write_file(folder / "config.json", run.config_json.dump());
+  write_file(folder / "episodes.csv", "episode,steps,return\n0,1,1\n1,1,1\n2,1,1\n");
+  write_file(folder / "summary.json",
+             json{{"status", "time_budget"}, {"episodes", 3}, {"wall_seconds", 60.4}}.dump());
+  auto s = fsw::inspect_run(folder, run);
+  EXPECT_TRUE(s.completed);
+  EXPECT_TRUE(s.stopped_at_budget);
+  const auto report = fsw::classify(run, s, std::nullopt);
+  EXPECT_EQ(report.status, fsw::RunStatus::done);
+  EXPECT_EQ(report.reason, "3/10 episodes (stopped at its time budget, 60 s)");
+
+  run.time_budget_seconds = 120;  // raised
+  s = fsw::inspect_run(folder, run);
+  EXPECT_FALSE(s.completed);
+  EXPECT_EQ(fsw::classify(run, s, std::nullopt).status, fsw::RunStatus::pending);
+  run.time_budget_seconds = 0;  // dropped
+  EXPECT_FALSE(fsw::inspect_run(folder, run).completed);
+}
+
 TEST(SweepStatus, TailsTheLastLinesOfALog) {
   ScratchFolder dir;
   write_file(dir / "log", "a\nb\nprogress 1\rprogress 2\nc\n\n");

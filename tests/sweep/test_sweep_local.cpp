@@ -180,6 +180,48 @@ TEST(SweepLocal, RunsEveryRunSkipsFinishedOnesAndWritesTheAnalysis) {
   EXPECT_EQ(fs::last_write_time(summary), before);
 }
 
+// A run with a time budget stops there and is done; raising the budget in the spec makes the
+// same command resume it from the state saved at the stop. (The network is wide enough that 400
+// episodes cannot fit in the budgets.)
+TEST(SweepLocal, ARunStopsAtItsTimeBudgetAndARaisedBudgetResumesIt) {
+  ScratchFolder dir;
+  json j = {{"name", "budget"},         {"envs", {"CartPole-v0"}},
+            {"presets", {"ngdqn-cg"}},  {"seeds", {1}},
+            {"episodes", 400},          {"set", {{"hidden_layers", {256}}}},
+            {"checkpoint_every", 1000}, {"time_budget", 1}};
+  const auto spec = write_spec(dir / "budget.json", j);
+  const auto out = dir / "sw";
+  auto r = sweep({"run", spec.string(), "--out", out.string(), "--no-analysis"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("1 completed, 0 failed"));
+  const fs::path folder = out / "runs" / "CartPole-v0__ngdqn-cg__hidden_layers=256__seed-1";
+  auto summary = read_json(folder / "summary.json");
+  EXPECT_EQ(summary["status"], "time_budget");
+  const auto first = summary["episodes"].get<std::int64_t>();
+  EXPECT_LT(first, 400);
+  auto st = status_of(out);
+  EXPECT_EQ(st["counts"]["done"], 1) << st.dump();
+  EXPECT_EQ(st["runs"][0]["stopped_at_budget"], true);
+  r = sweep({"status", out.string()});
+  EXPECT_THAT(r.out, AllOf(HasSubstr("done at the time budget (1):"),
+                           HasSubstr("episodes (stopped at its time budget, 1 s)")));
+
+  r = sweep({"run", spec.string(), "--out", out.string(), "--no-analysis"});
+  EXPECT_THAT(r.err, HasSubstr("1 runs: 1 done already, 0 to run"));
+
+  j["time_budget"] = 2;
+  write_spec(spec, j);
+  r = sweep({"run", spec.string(), "--out", out.string(), "--no-analysis"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("1 completed, 0 failed"));
+  summary = read_json(folder / "summary.json");
+  EXPECT_GT(summary["episodes"].get<std::int64_t>(), first);
+  EXPECT_GE(summary["wall_seconds"].get<double>(), 2.0);
+  const auto attempts = lines_of(read_file(folder / "attempts.jsonl"));
+  ASSERT_EQ(attempts.size(), 2u);
+  EXPECT_EQ(json::parse(attempts[1])["mode"], "resume");
+}
+
 TEST(SweepLocal, SurvivesItsOwnKillAndResumesFromCheckpoints) {
   ScratchFolder dir;
   const auto spec = write_spec(dir / "long.json", long_spec(600));

@@ -12,7 +12,8 @@ namespace fisherkit::agent {
 /// {"preset", "env", "seed", "algorithm", "solver", "status", "message", "episodes",
 ///  "total_steps", "updates", "wall_seconds", "best_100_episode_average" (null before 100
 ///  episodes), "mean_return", "mean_update_seconds", "mean_solve_seconds",
-///  "mean_solver_iterations"}. status is "completed", "running" or "fault".
+///  "mean_solver_iterations"}. status is "completed", "running", "fault" or "time_budget" (`train
+///  --time-budget` stopped the run before its episodes were done).
 nlohmann::json run_summary(const Trainer& trainer, const std::string& status,
                            const std::string& message = "");
 

@@ -36,6 +36,7 @@ struct PlannedRun {
   std::string preset;
   std::uint64_t seed = 0;
   int episodes = 0;
+  int time_budget_seconds = 0;      ///< ngdqn --time-budget (0: none)
   std::vector<Override> overrides;  ///< set and grid values, sorted by key
   agent::Config config;             ///< resolved exactly as `ngdqn train` resolves it
   nlohmann::json config_json;       ///< agent::to_json(config): what its config.json must hold
@@ -80,8 +81,10 @@ inline constexpr const char* kLock = "sweep.lock";          ///< flock-held whil
 /// The `ngdqn train` arguments that start `run` afresh in `folder`.
 std::vector<std::string> fresh_arguments(const Plan& plan, const PlannedRun& run,
                                          const std::filesystem::path& folder);
-/// The arguments that continue it (`train --resume folder`).
-std::vector<std::string> resume_arguments(const std::filesystem::path& folder);
+/// The arguments that continue it (`train --resume folder --time-budget B`): the spec's budget,
+/// not the one recorded in the folder, so raising it in the spec extends a run it had stopped.
+std::vector<std::string> resume_arguments(const PlannedRun& run,
+                                          const std::filesystem::path& folder);
 
 /// DIR/sweep.json: {"format": 1, "name", "spec": the spec as given, "runs": [names in order]}.
 nlohmann::json plan_json(const Plan& plan);

@@ -3,7 +3,7 @@
 //
 //   {"envs": ["CartPole-v0"], "presets": ["ngdqn-cg", "dqn-target"], "seeds": [1, 2, 3],
 //    "episodes": 2000, "grid": {"learning_rate": [0.01, 0.1]}, "set": {"batch_size": 128},
-//    "checkpoint_every": 50}
+//    "checkpoint_every": 50, "time_budget": {"LunarLander-v2": 21600}}
 //
 // Reading a spec checks its shape (keys, types, duplicates); the values of `grid` and `set` are
 // checked against the agent's configuration when the spec is planned (plan.hpp).
@@ -38,6 +38,11 @@ struct SpecPart {
   /// Episodes of every run; empty: per environment from episodes_by_env, else the preset's default.
   std::optional<int> episodes;
   std::map<std::string, int> episodes_by_env;
+  /// Training time each run may take, in seconds (ngdqn --time-budget): a run stops at the first
+  /// episode end past it and counts as done. Empty: per environment from time_budget_by_env, else
+  /// none.
+  std::optional<int> time_budget;
+  std::map<std::string, int> time_budget_by_env;
   /// ngdqn config field -> the values it takes (a Cartesian product over the keys).
   std::map<std::string, std::vector<nlohmann::json>> grid;
   /// ngdqn config field -> the value every run gets.

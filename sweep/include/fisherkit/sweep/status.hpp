@@ -2,7 +2,8 @@
 // What state each run of a sweep is in, from its folder (config.json, summary.json, episodes.csv,
 // the sweep's attempts.jsonl and lock) and, for Slurm sweeps, from the queue.
 //
-//   done     summary.json says "completed" with all the planned episodes
+//   done     summary.json says "completed" with all the planned episodes, or "time_budget" with
+//            the run's training time at the planned budget
 //   running  a process holds the run's lock (it is training), or Slurm says RUNNING
 //   queued   a Slurm array task of it is pending
 //   failed   its last attempt ended with a non-zero exit status or was killed (not interrupted),
@@ -48,9 +49,10 @@ struct RunFolderState {
   bool exists = false;
   bool has_config = false;
   std::string config_difference;  ///< "" when config.json is the planned configuration (or absent)
-  std::string summary_status;     ///< "", "running", "completed" or "fault"
+  std::string summary_status;     ///< "", "running", "completed", "time_budget" or "fault"
   std::string summary_message;
-  bool completed = false;          ///< summary "completed" with the planned episodes
+  bool completed = false;  ///< summary "completed" with the planned episodes, or at the budget
+  bool stopped_at_budget = false;  ///< completed by reaching the planned time budget
   std::int64_t episodes_done = 0;  ///< rows of episodes.csv
   bool checkpoint = false;
   bool locked = false;      ///< a live process holds its lock
