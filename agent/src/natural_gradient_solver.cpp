@@ -48,4 +48,12 @@ void NaturalGradientSolver::solve(const fisher::FisherOperator& fisher, const Ei
   method_->solve(source, g, damping, result);
 }
 
+void NaturalGradientSolver::solve(const fisher::FisherOperator& fisher, const Eigen::VectorXd& g,
+                                  const Eigen::MatrixXd& output_weights, double damping,
+                                  solvers::SolveResult& result) {
+  fisher::cotangent_rows(output_weights, cotangent_);
+  fisher::FisherSource source(fisher, g, cotangent_);
+  method_->solve(source, g, damping, result);
+}
+
 }  // namespace fisherkit::agent

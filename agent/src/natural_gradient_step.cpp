@@ -31,7 +31,8 @@ UpdateStats NaturalGradientStep::update(TrainingState& s) {
   if (!fisher_ || &fisher_->theta() != &s.theta) fisher_.emplace(net_, s.theta, td_ws_.net, beta_);
 
   const auto ts = Clock::now();
-  solver_.solve(*fisher_, grad_, s.damping, solve_result_);
+  // g = Jᵀ vec(W) with W the TD loss's output weights, which the exact low-rank step uses.
+  solver_.solve(*fisher_, grad_, td_ws_.output_weights, s.damping, solve_result_);
   const double solve_seconds = seconds_since(ts);
   const Eigen::VectorXd& x = solve_result_.x;
   if (x.size() != s.theta.size() || !x.allFinite())

@@ -4,6 +4,7 @@
 #include "fisherkit/solvers/woodbury.hpp"
 
 #include <gtest/gtest.h>
+#include <Eigen/Cholesky>
 
 #include <cmath>
 #include <limits>
@@ -125,6 +126,96 @@ TEST(Woodbury, TheSolverReusesItsGramAcrossADampingSweep) {
     EXPECT_EQ(factor.products, 2);  // one J b and one Jᵀ y, nothing else
     EXPECT_LE(relative_error(r.x, dense_cholesky(fisher(j, 1.0 / 20, d), b).x), 1e-10);
   }
+}
+
+// (s JᵀJ + d I) x = Jᵀ c with b = Jᵀ c formed and the system solved in long double: the reference
+// for b exactly in J's row space. (A b rounded to double has a part outside it, of relative size
+// eps, which the p − m eigenvalues equal to d amplify by 1/d: a reference from it would measure
+// that rounding, not the solver.)
+Vector long_double_solve_cotangent(const Matrix& j, double s, double d, const Vector& c) {
+  using L = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const L jl = j.cast<long double>();
+  L a = static_cast<long double>(s) * jl.transpose() * jl;
+  a.diagonal().array() += static_cast<long double>(d);
+  const L b = jl.transpose() * c.cast<long double>();
+  const L x = a.llt().solve(b);
+  return x.col(0).cast<double>();
+}
+
+// The same solution as Jᵀ (s J Jᵀ + d I)⁻¹ c in long double: the m × m system keeps the
+// condition number of s J Jᵀ + d I, where the p × p one has (s‖G‖ + d) / d (1e7 at d = 1e-6,
+// too much even for long double's 64-bit mantissa to give 1e-13).
+Vector long_double_push_through(const Matrix& j, double s, double d, const Vector& c) {
+  using L = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const L jl = j.cast<long double>();
+  L k = static_cast<long double>(s) * jl * jl.transpose();
+  k.diagonal().array() += static_cast<long double>(d);
+  const L u = k.llt().solve(c.cast<long double>());
+  return (jl.transpose() * u).col(0).cast<double>();
+}
+
+// Given b = Jᵀ c through c, x = Jᵀ (s J Jᵀ + d I)⁻¹ c takes one product and loses nothing to
+// cancellation: at d = 1e-6 it is accurate to the last digits, where the plain formula — handed
+// b rounded to double, and forming a difference of two vectors of b's size divided by d — is not.
+TEST(Woodbury, FromTheCotangentOneProductAndNoCancellation) {
+  const Matrix j = random_matrix(32, 200, 11);
+  const Vector c = random_matrix(32, 1, 12).col(0);
+  const Vector b = j.transpose() * c;
+  const ImplicitFactor factor{&j};
+  WoodburySolver solver(factor);
+  for (double d : {1e-6, 1e-4, 1e-2, 1.0, 10.0}) {
+    SCOPED_TRACE(d);
+    const Vector reference = long_double_push_through(j, 1.0 / 32, d, c);
+    if (d >= 1e-2) {  // where the p × p reference is accurate enough to check the identity
+      EXPECT_LE(relative_error(long_double_solve_cotangent(j, 1.0 / 32, d, c), reference), 1e-15);
+    }
+    factor.products = 0;
+    SolveResult r;
+    solver.solve_cotangent(c, d, r);
+    ASSERT_EQ(r.status, Status::solved_rtol) << r.message;
+    EXPECT_EQ(factor.products, 1);  // Jᵀ u alone
+    EXPECT_NE(r.message.find("from b = Jᵀ c"), std::string::npos) << r.message;
+    EXPECT_LE(relative_error(r.x, reference), 1e-13);
+    const auto plain = solver.solve(b, d);
+    ASSERT_TRUE(plain.ok());
+    if (d == 1e-6) {
+      EXPECT_GT(relative_error(plain.x, reference), 100 * relative_error(r.x, reference));
+    }
+  }
+}
+
+TEST(Woodbury, FromTheCotangentRefinesInTheGramsSpaceAndReportsTheResidual) {
+  const Matrix j = random_matrix(24, 150, 13);
+  const Vector c = random_matrix(24, 1, 14).col(0);
+  const Vector b = j.transpose() * c;
+  const ImplicitFactor factor{&j};
+  WoodburyOptions options;
+  options.refinement_steps = 2;
+  options.compute_residual = true;
+  WoodburySolver solver(factor, options);
+  SolveResult r;
+  solver.solve_cotangent(c, 1e-3, r);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.iterations, 3);
+  EXPECT_EQ(factor.products, 1 + 3);  // the step, then b = Jᵀ c, J x and Jᵀ(J x) for the residual
+  EXPECT_LE(relative_error(r.x, long_double_push_through(j, 1.0 / 24, 1e-3, c)), 1e-13);
+  EXPECT_LE(r.stats.true_residual_norm, 1e-12 * b.norm());
+}
+
+TEST(Woodbury, FromTheCotangentBadInputIsAStatusOrAnError) {
+  const Matrix j = random_matrix(4, 10, 1);
+  const DenseFactor factor(j);
+  WoodburySolver solver(factor);
+  SolveResult r;
+  solver.solve_cotangent(Vector::Zero(4), 1.0, r);
+  EXPECT_EQ(r.status, Status::zero_rhs);
+  Vector c = Vector::Ones(4);
+  c[2] = std::numeric_limits<double>::infinity();
+  solver.solve_cotangent(c, 1.0, r);
+  EXPECT_EQ(r.status, Status::non_finite);
+  EXPECT_NE(r.message.find("cotangent"), std::string::npos) << r.message;
+  EXPECT_THROW(solver.solve_cotangent(Vector::Ones(10), 1.0, r), std::invalid_argument);
+  EXPECT_THROW(solver.solve_cotangent(Vector::Ones(4), 0.0, r), std::invalid_argument);
 }
 
 TEST(Woodbury, MatchesTheGoldenFisherSystem) {

@@ -23,7 +23,11 @@ class WoodburyMethod final : public SolveMethod {
     o.refinement_steps = refinement_steps_;
     const SourceFactor factor(system);
     WoodburySolver<SourceFactor> solver(factor, o, workspace_);
-    solver.solve(b, damping, result);
+    // A gradient handed with its cotangent: x = Jᵀ (s J Jᵀ + d I)⁻¹ c, one product fewer.
+    if (const Vector* c = system.rhs_cotangent(b))
+      solver.solve_cotangent(*c, damping, result);
+    else
+      solver.solve(b, damping, result);
     result.stats.seconds = clock.seconds();
   }
 

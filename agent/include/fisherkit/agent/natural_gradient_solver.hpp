@@ -35,6 +35,11 @@ class NaturalGradientSolver {
   /// K-FAC layer factors (kfac); the -jacobi methods also take F's diagonal.
   void solve(const fisher::FisherOperator& fisher, const Eigen::VectorXd& g, double damping,
              solvers::SolveResult& result);
+  /// The same for the gradient g = Jᵀ vec(W) of a loss with output weights W (batch × outputs,
+  /// fisher::TdLossWorkspace::output_weights): the exact low-rank method (woodbury) then steps
+  /// from W without a product J g; every other method solves exactly as above.
+  void solve(const fisher::FisherOperator& fisher, const Eigen::VectorXd& g,
+             const Eigen::MatrixXd& output_weights, double damping, solvers::SolveResult& result);
 
   /// A matrix-free product y = F v of size n (the Krylov methods need nothing else).
   using Product = std::function<void(solvers::ConstVectorRef v, solvers::VectorRef y)>;
@@ -51,6 +56,7 @@ class NaturalGradientSolver {
  private:
   NaturalGradientSolverOptions options_;
   std::unique_ptr<solvers::SolveMethod> method_;
+  Eigen::VectorXd cotangent_;  // the output weights in J's row order, storage kept
 };
 
 }  // namespace fisherkit::agent

@@ -9,11 +9,21 @@
 
 namespace fisherkit::fisher {
 
+/// c = vec(W) in a Fisher operator's Jacobian row order (sample-major): the cotangent of a loss
+/// with output weights W (n × k), so that Jᵀ c is the loss's gradient. c keeps its storage when
+/// the size repeats.
+void cotangent_rows(const Matrix& output_weights, Vector& c);
+
 class FisherSource final : public solvers::SystemSource {
  public:
   /// Views op (it must outlive the source).
   explicit FisherSource(const FisherOperator& op) : op_(&op) {}
   FisherSource(FisherOperator&&) = delete;
+  /// The same, for a right-hand side g = Jᵀ c with c given (size n·k, in J's row order: sample
+  /// by sample, each sample's outputs in turn — a loss's output weights W, n × k, row by row;
+  /// cotangent_rows() writes them so): rhs_cotangent(g) is then c. g must be the vector later
+  /// passed as b; op, g and c must outlive the source. std::invalid_argument on a size mismatch.
+  FisherSource(const FisherOperator& op, const Vector& g, const Vector& c);
 
   Eigen::Index size() const override { return op_->size(); }
   bool provides(solvers::Input) const override { return true; }
@@ -37,12 +47,17 @@ class FisherSource final : public solvers::SystemSource {
   void kronecker_factors(std::vector<solvers::KroneckerBlock>& blocks) override {
     op_->kronecker_factors(blocks);
   }
+  const Vector* rhs_cotangent(ConstVectorRef b) const override {
+    return g_ != nullptr && b.data() == g_->data() && b.size() == g_->size() ? c_ : nullptr;
+  }
 
   const FisherOperator& fisher() const { return *op_; }
 
  private:
   const FisherOperator* op_;
   Matrix f_, j_;
+  const Vector* g_ = nullptr;  // the right-hand side c_ belongs to
+  const Vector* c_ = nullptr;
 };
 
 }  // namespace fisherkit::fisher

@@ -80,6 +80,11 @@ class SystemSource {
   /// Input::kronecker: the blocks, which together cover every unknown exactly once (the vector's
   /// storage is reused from call to call).
   virtual void kronecker_factors(std::vector<KroneckerBlock>&) { throw missing(Input::kronecker); }
+  /// Input::gram: the c (of factor_rows()) with b = Jᵀ c when the source was handed b together
+  /// with it — b the very vector (a gradient g = Jᵀ c given with its cotangent c) — else nullptr.
+  /// An exact low-rank method then takes x = Jᵀ (s J Jᵀ + d I)⁻¹ c: one product fewer than
+  /// through b, and no cancellation.
+  virtual const Vector* rhs_cotangent(ConstVectorRef /*b*/) const { return nullptr; }
 
  protected:
   static std::logic_error missing(Input i) {

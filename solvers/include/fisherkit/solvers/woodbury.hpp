@@ -1,6 +1,10 @@
 #pragma once
 // Exact low-rank solve of (s JᵀJ + d I) x = b, J of m rows and p columns, d > 0, by the
 // Woodbury identity:  x = (b − s Jᵀ (s J Jᵀ + d I)⁻¹ J b) / d.
+// When b = Jᵀ c is given through c (a gradient and its cotangent, the usual case of a Fisher
+// system), the push-through identity (s JᵀJ + d I) Jᵀ = Jᵀ (s J Jᵀ + d I) gives instead
+// x = Jᵀ (s J Jᵀ + d I)⁻¹ c: no J b, and no difference of two nearly equal vectors to lose digits
+// in when d ≪ s‖G‖ (solve_cotangent).
 // With the Fisher average s = 1/m this is x = (b − Jᵀ (J Jᵀ + m d I)⁻¹ J b) / d. The only
 // factorisation is an m × m Cholesky of s G + d I (G = J Jᵀ, the Gram matrix), so a solve costs
 // one J v, one Jᵀ u and O(m³/3) instead of the O(p³/3) of a dense Cholesky of the p × p matrix.
@@ -90,19 +94,80 @@ class WoodburySolver {
     return r;
   }
 
+  /// Solves (s JᵀJ + d I) x = Jᵀ c for d > 0, given c (size m), as x = Jᵀ (s J Jᵀ + d I)⁻¹ c: one
+  /// product Jᵀ u. Refinement steps refine u in the m-dimensional space against the kept Gram
+  /// (no products); compute_residual forms b = Jᵀ c for it. Statuses as solve().
+  void solve_cotangent(ConstVectorRef c, double damping, SolveResult& r) {
+    detail::Stopwatch clock;
+    detail::require_size(c.size(), rows(), "woodbury", "the cotangent c (b = Jᵀ c)");
+    check_damping(damping);
+    if (auto failed = solve_cotangent_impl(c, damping, r)) r = std::move(*failed);
+    r.stats.seconds = clock.seconds();
+  }
+
   /// The same into `r`, whose x keeps its storage when the size repeats.
   void solve(ConstVectorRef b, double damping, SolveResult& r) {
     detail::Stopwatch clock;
     detail::require_size(b.size(), size(), "woodbury", "the right-hand side b");
-    if (!std::isfinite(damping) || !(damping > 0)) {
-      throw std::invalid_argument("woodbury: damping must be finite and > 0, got " +
-                                  std::to_string(damping));
-    }
+    check_damping(damping);
     if (auto failed = solve_impl(b, damping, r)) r = std::move(*failed);
     r.stats.seconds = clock.seconds();
   }
 
  private:
+  static void check_damping(double damping) {
+    if (!std::isfinite(damping) || !(damping > 0)) {
+      throw std::invalid_argument("woodbury: damping must be finite and > 0, got " +
+                                  std::to_string(damping));
+    }
+  }
+
+  std::optional<SolveResult> solve_cotangent_impl(ConstVectorRef c, double damping,
+                                                  SolveResult& r) {
+    const Eigen::Index p = size();
+    if (!c.allFinite()) {
+      return detail::failure(p, Status::non_finite,
+                             "woodbury: the cotangent c (b = Jᵀ c) has a non-finite entry");
+    }
+    if (!gram_finite_) {
+      return detail::failure(p, Status::non_finite,
+                             "woodbury: the Gram matrix J Jᵀ has a non-finite entry");
+    }
+    if (c.isZero(0)) return detail::zero_solution(p);
+    if (auto failed = factorize(damping)) return failed;
+
+    r.stats = SolveStats{};
+    u_ = c;
+    lapack::potrs_lower(k_, u_);
+    Vector& rho = ws_->correction;  // m-sized here: c − K u
+    for (int step = 0; step < options_.refinement_steps; ++step) {
+      rho.noalias() = c - damping * u_;
+      rho.noalias() -= options_.scale * (gram_.template selfadjointView<Eigen::Lower>() * u_);
+      lapack::potrs_lower(k_, rho);
+      u_ += rho;
+    }
+    r.x.resize(p);
+    factor_->multiply_transpose(u_, r.x);
+    if (!r.x.allFinite()) {
+      return detail::failure(p, Status::non_finite,
+                             "woodbury: a product Jᵀ u or the solution is non-finite");
+    }
+    if (options_.compute_residual) {
+      Vector& b = ws_->residual;
+      b.resize(p);
+      factor_->multiply_transpose(c, b);
+      Vector residual(p);
+      residual_of(b, damping, r.x, residual);
+      r.stats.true_residual_norm = residual.norm();
+      r.stats.rnorm = r.stats.true_residual_norm;
+    }
+    r.status = Status::solved_rtol;
+    r.message = "woodbury: solved through the m x m Cholesky of s J Jᵀ + d I, from b = Jᵀ c";
+    r.stats.iterations = 1 + options_.refinement_steps;
+    r.stats.xnorm = r.x.norm();
+    return std::nullopt;
+  }
+
   // The solution into r; a failure is returned instead.
   std::optional<SolveResult> solve_impl(ConstVectorRef b, double damping, SolveResult& r) {
     const Eigen::Index p = size();
