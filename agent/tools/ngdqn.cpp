@@ -18,6 +18,7 @@
 #include "fisherkit/agent/run_summary.hpp"
 #include "fisherkit/agent/trainer.hpp"
 #include "fisherkit/fisher/build_json.hpp"
+#include "fisherkit/fisher/gemm_backend.hpp"
 #include "fisherkit/solvers/field_table_json.hpp"
 
 #include <CLI/CLI.hpp>
@@ -399,6 +400,7 @@ int main(int argc, char** argv) {
     }
 
     // train
+    (void)fisherkit::fisher::gemm_backend();  // a bad FISHERKIT_GEMM, refused before any file
     if (progress_mode(progress) == -2 && progress != "none")
       throw BadInput("--progress must be auto, bar, plain or none");
     std::optional<double> budget;

@@ -7,6 +7,9 @@
 // 8-256-128-4 passes about 4× slower than the arithmetic. Eigen's kernel accepts caller-owned
 // buffers through its level-3 blocking object; this uses that (Eigen 3.4 internal API).
 
+#include "fisherkit/fisher/gemm_backend.hpp"
+#include "fisherkit/solvers/blas.hpp"
+
 #include <Eigen/Core>
 
 namespace fisherkit::fisher::detail {
@@ -43,6 +46,22 @@ void gemm_add(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth, const do
               Eigen::Index lda, const double* b, Eigen::Index ldb, double* c, Eigen::Index ldc,
               double alpha, Eigen::VectorXd& buffer_a, Eigen::VectorXd& buffer_b) {
   if (rows == 0 || cols == 0 || depth == 0) return;
+  if (gemm_backend() == GemmBackend::blas) {
+    // A row-major operand is the transpose of a column-major one with the same leading dimension.
+    using ConstMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+    using Op = solvers::blas::Op;
+    const ConstMap ma = LA == Layout::col_major
+                            ? ConstMap(a, rows, depth, Eigen::OuterStride<>(lda))
+                            : ConstMap(a, depth, rows, Eigen::OuterStride<>(lda));
+    const ConstMap mb = LB == Layout::col_major
+                            ? ConstMap(b, depth, cols, Eigen::OuterStride<>(ldb))
+                            : ConstMap(b, cols, depth, Eigen::OuterStride<>(ldb));
+    Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> mc(c, rows, cols,
+                                                            Eigen::OuterStride<>(ldc));
+    solvers::blas::gemm(LA == Layout::col_major ? Op::none : Op::transpose,
+                        LB == Layout::col_major ? Op::none : Op::transpose, alpha, ma, mb, 1.0, mc);
+    return;
+  }
   constexpr int kOrderA = LA == Layout::col_major ? Eigen::ColMajor : Eigen::RowMajor;
   constexpr int kOrderB = LB == Layout::col_major ? Eigen::ColMajor : Eigen::RowMajor;
   GemmBlocking blocking(buffer_a, buffer_b, rows, cols, depth);
@@ -54,13 +73,21 @@ void gemm_add(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth, const do
 
 /// The lower triangle of C (size × size, column-major, leading dimension ldc) += alpha · A Aᵀ,
 /// A column-major (size × depth, leading dimension lda); the strict upper triangle is not touched.
-/// Eigen's triangular GEMM on its AVX-512 kernel: about 1.4× OpenBLAS 0.3.21's dsyrk here (Debian's
-/// build runs its Haswell dgemm kernel on this machine) at the Gram's shapes, e.g. 84 against 115
-/// µs for 256 × 64.
+/// Eigen's triangular GEMM, or dsyrk when the passes run on the BLAS (gemm_backend.hpp): Eigen's
+/// AVX-512 kernel is about 1.4× OpenBLAS 0.3.21's Haswell dsyrk at the Gram's shapes (84 against
+/// 115 µs for 256 × 64), and OpenBLAS's AVX-512 kernel faster again.
 inline void syrk_lower_add(Eigen::Index size, Eigen::Index depth, const double* a, Eigen::Index lda,
                            double* c, Eigen::Index ldc, double alpha, Eigen::VectorXd& buffer_a,
                            Eigen::VectorXd& buffer_b) {
   if (size == 0 || depth == 0) return;
+  if (gemm_backend() == GemmBackend::blas) {
+    const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> ma(a, size, depth,
+                                                                        Eigen::OuterStride<>(lda));
+    Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> mc(c, size, size,
+                                                            Eigen::OuterStride<>(ldc));
+    solvers::blas::syrk_lower(solvers::blas::Op::none, alpha, ma, 1.0, mc);
+    return;
+  }
   GemmBlocking blocking(buffer_a, buffer_b, size, size, depth, GemmBlocking::PanelB::whole);
   Eigen::internal::general_matrix_matrix_triangular_product<
       Eigen::Index, double, Eigen::ColMajor, false, double, Eigen::RowMajor, false, Eigen::ColMajor,

@@ -37,6 +37,7 @@ void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const 
 // OpenBLAS's own entry points.
 void openblas_set_num_threads(int threads);
 int openblas_get_num_threads(void);
+char* openblas_get_corename(void);
 char* openblas_get_config(void);
 }
 
@@ -59,8 +60,11 @@ int leading(Eigen::Index outer_stride, Eigen::Index rows) {
   return to_int(std::max<Eigen::Index>({outer_stride, rows, 1}), "leading dimension");
 }
 
-void require(bool ok, const char* routine, const std::string& what) {
-  if (!ok) throw std::invalid_argument(std::string(routine) + ": " + what);
+// The message is built only on failure: the kernels run inside training loops that allocate
+// nothing per step.
+template <class Message>
+void require(bool ok, const char* routine, const Message& what) {
+  if (!ok) throw std::invalid_argument(std::string(routine) + ": " + what());
 }
 
 std::string dims(Eigen::Index r, Eigen::Index c) {
@@ -113,6 +117,19 @@ std::string blas_version() {
   return config;
 }
 
+std::string blas_core() {
+  const char* name = openblas_get_corename();
+  return name == nullptr ? std::string() : std::string(name);
+}
+
+bool blas_core_is_avx512() {
+  // OpenBLAS 0.3.21's AVX-512 kernel families (its DYNAMIC_ARCH core names).
+  const std::string core = blas_core();
+  for (const char* wide : {"SkylakeX", "Cooperlake", "SapphireRapids"})
+    if (core == wide) return true;
+  return false;
+}
+
 namespace blas {
 
 void gemm(Op op_a, Op op_b, double alpha, ConstMatrixView a, ConstMatrixView b, double beta,
@@ -121,8 +138,9 @@ void gemm(Op op_a, Op op_b, double alpha, ConstMatrixView a, ConstMatrixView b, 
   const Eigen::Index k = op_a == Op::none ? a.cols() : a.rows();
   const Eigen::Index kb = op_b == Op::none ? b.rows() : b.cols();
   const Eigen::Index n = op_b == Op::none ? b.cols() : b.rows();
-  require(k == kb && c.rows() == m && c.cols() == n, "gemm",
-          "op(A) " + dims(m, k) + ", op(B) " + dims(kb, n) + ", C " + dims(c.rows(), c.cols()));
+  require(k == kb && c.rows() == m && c.cols() == n, "gemm", [&] {
+    return "op(A) " + dims(m, k) + ", op(B) " + dims(kb, n) + ", C " + dims(c.rows(), c.cols());
+  });
   if (m == 0 || n == 0) return;
   detail::ensure_blas_defaults();
   const char ta = op_char(op_a), tb = op_char(op_b);
@@ -137,7 +155,7 @@ void syrk_lower(Op op_a, double alpha, ConstMatrixView a, double beta, MatrixVie
   const Eigen::Index n = op_a == Op::none ? a.rows() : a.cols();
   const Eigen::Index k = op_a == Op::none ? a.cols() : a.rows();
   require(c.rows() == n && c.cols() == n, "syrk",
-          "op(A) is " + dims(n, k) + ", C is " + dims(c.rows(), c.cols()));
+          [&] { return "op(A) is " + dims(n, k) + ", C is " + dims(c.rows(), c.cols()); });
   if (n == 0) return;
   detail::ensure_blas_defaults();
   const char uplo = 'L', trans = op_char(op_a);
@@ -148,9 +166,10 @@ void syrk_lower(Op op_a, double alpha, ConstMatrixView a, double beta, MatrixVie
 
 void symv_lower(double alpha, ConstMatrixView a, ConstVectorRef x, double beta, VectorRef y) {
   const Eigen::Index n = a.rows();
-  require(a.cols() == n && x.size() == n && y.size() == n, "symv",
-          "A is " + dims(a.rows(), a.cols()) + ", x has " + std::to_string(x.size()) +
-              " entries, y " + std::to_string(y.size()));
+  require(a.cols() == n && x.size() == n && y.size() == n, "symv", [&] {
+    return "A is " + dims(a.rows(), a.cols()) + ", x has " + std::to_string(x.size()) +
+           " entries, y " + std::to_string(y.size());
+  });
   if (n == 0) return;
   detail::ensure_blas_defaults();
   const char uplo = 'L';
@@ -163,7 +182,8 @@ void symv_lower(double alpha, ConstMatrixView a, ConstVectorRef x, double beta, 
 namespace lapack {
 
 int potrf_lower(MatrixView a) {
-  require(a.rows() == a.cols(), "potrf", "A is " + dims(a.rows(), a.cols()) + ", not square");
+  require(a.rows() == a.cols(), "potrf",
+          [&] { return "A is " + dims(a.rows(), a.cols()) + ", not square"; });
   if (a.rows() == 0) return 0;
   detail::ensure_blas_defaults();
   const char uplo = 'L';
@@ -174,8 +194,9 @@ int potrf_lower(MatrixView a) {
 }
 
 void potrs_lower(ConstMatrixView l, MatrixView b) {
-  require(l.rows() == l.cols() && b.rows() == l.rows(), "potrs",
-          "L is " + dims(l.rows(), l.cols()) + ", B is " + dims(b.rows(), b.cols()));
+  require(l.rows() == l.cols() && b.rows() == l.rows(), "potrs", [&] {
+    return "L is " + dims(l.rows(), l.cols()) + ", B is " + dims(b.rows(), b.cols());
+  });
   if (l.rows() == 0 || b.cols() == 0) return;
   detail::ensure_blas_defaults();
   const char uplo = 'L';
@@ -198,9 +219,11 @@ int getrf(MatrixView a, std::vector<int>& ipiv) {
 }
 
 int getri(MatrixView lu, const std::vector<int>& ipiv) {
-  require(
-      lu.rows() == lu.cols() && ipiv.size() == static_cast<std::size_t>(lu.rows()), "getri",
-      "LU is " + dims(lu.rows(), lu.cols()) + " with " + std::to_string(ipiv.size()) + " pivots");
+  require(lu.rows() == lu.cols() && ipiv.size() == static_cast<std::size_t>(lu.rows()), "getri",
+          [&] {
+            return "LU is " + dims(lu.rows(), lu.cols()) + " with " + std::to_string(ipiv.size()) +
+                   " pivots";
+          });
   if (lu.rows() == 0) return 0;
   detail::ensure_blas_defaults();
   const int n = to_int(lu.rows(), "order"), lda = leading(lu.outerStride(), lu.rows());
@@ -215,7 +238,8 @@ int getri(MatrixView lu, const std::vector<int>& ipiv) {
 }
 
 int syevd_lower(MatrixView a, Vector& w) {
-  require(a.rows() == a.cols(), "syevd", "A is " + dims(a.rows(), a.cols()) + ", not square");
+  require(a.rows() == a.cols(), "syevd",
+          [&] { return "A is " + dims(a.rows(), a.cols()) + ", not square"; });
   w.resize(a.rows());
   if (a.rows() == 0) return 0;
   detail::ensure_blas_defaults();

@@ -234,7 +234,8 @@ TEST(Ngdqn, AKilledRunResumesToTheSameEpisodesAndFisherLog) {
 // --time-budget stops a run at the first episode end past the budget, with the state saved and a
 // summary that says so; the budget counts the run's training time across resumes, so resuming
 // with the same one adds nothing and resuming with a larger one continues from where it stopped.
-// The network is wide enough that the run cannot finish its 400 episodes within the budgets.
+// 100,000 CartPole episodes, eight steps and an update each at the least, cannot fit in the
+// budgets on any machine.
 TEST(Ngdqn, ATimeBudgetStopsTheRunResumablyAndALargerOneExtendsIt) {
   const ScratchFolder scratch("agent_cli");
   const fs::path dir = scratch / "budget";
@@ -243,18 +244,18 @@ TEST(Ngdqn, ATimeBudgetStopsTheRunResumablyAndALargerOneExtendsIt) {
     return nlohmann::json::parse(s);
   };
   const auto first =
-      run({"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--episodes", "400", "--seed",
-           "2", "--set", "hidden_layers=256", "--progress", "none", "--checkpoint-every", "1000",
-           "--time-budget", "0.3s", "--out", dir.string()});
+      run({"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--episodes", "100000",
+           "--seed", "2", "--set", "hidden_layers=256", "--progress", "none", "--checkpoint-every",
+           "1000", "--time-budget", "0.3s", "--out", dir.string()});
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_THAT(first.err, HasSubstr("stopped at the time budget of 0.3 s after"));
   auto s = summary();
   EXPECT_EQ(s["status"], "time_budget");
   const auto stopped_at = s["episodes"].get<std::int64_t>();
   EXPECT_GE(stopped_at, 1);
-  EXPECT_LT(stopped_at, 400);
+  EXPECT_LT(stopped_at, 100000);
   EXPECT_GE(s["wall_seconds"].get<double>(), 0.3);
-  EXPECT_THAT(s["message"].get<std::string>(), HasSubstr(" of 400 episodes"));
+  EXPECT_THAT(s["message"].get<std::string>(), HasSubstr(" of 100000 episodes"));
   EXPECT_EQ(lines(dir / "episodes.csv").size(), static_cast<std::size_t>(stopped_at) + 1);
   ASSERT_TRUE(fs::exists(dir / "checkpoint.bin")) << "the stop saves the state";
   std::ifstream rj(dir / "run.json");

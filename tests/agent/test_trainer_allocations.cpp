@@ -2,10 +2,14 @@
 // this executable and counted, and so (with glibc) are malloc, calloc and realloc — Eigen's heap
 // allocations and the C library's — around 1,000 environment steps with their updates, for NGDQN
 // with the MINRES-QLP and CG steppers and for DQN with a target network. Episode boundaries
-// (the environment's reset, the episode record) are outside the counted steps.
+// (the environment's reset, the episode record) are outside the counted steps. The network passes
+// run on Eigen's matrix multiply here; on the BLAS's (fisher/gemm_backend.hpp) fisherkit's own
+// code still allocates nothing, and OpenBLAS's interface takes small work buffers from malloc —
+// at most one per step, glibc's recycled chunks, not fresh pages.
 #include "fisherkit/test_support/allocation_counter.hpp"
 
 #include "fisherkit/agent/trainer.hpp"
+#include "fisherkit/fisher/gemm_backend.hpp"
 
 #include <gtest/gtest.h>
 
@@ -55,14 +59,21 @@ Config small(const char* preset) {
   return c;
 }
 
-void expect_no_allocations(const char* preset) {
+using fisherkit::fisher::GemmBackend;
+
+void expect_no_allocations(const char* preset, GemmBackend backend = GemmBackend::eigen) {
+  fisherkit::fisher::set_gemm_backend(backend);
   Trainer t(small(preset));
   const Counts c = count_allocations(t, 5, 1000);
+  fisherkit::fisher::set_gemm_backend(GemmBackend::automatic);
   EXPECT_EQ(c.steps, 1000);
   EXPECT_EQ(c.updates, 1000) << "every counted step should have made an update";
   EXPECT_EQ(c.news, 0) << preset << ": operator new calls in 1,000 steps";
   if (kCountsMalloc) {
-    EXPECT_EQ(c.mallocs, 0) << preset << ": malloc/calloc/realloc calls in 1,000 steps";
+    if (backend == GemmBackend::eigen)
+      EXPECT_EQ(c.mallocs, 0) << preset << ": malloc/calloc/realloc calls in 1,000 steps";
+    else
+      EXPECT_LE(c.mallocs, c.steps) << preset << ": more than OpenBLAS's work buffers";
   }
 }
 
@@ -95,4 +106,11 @@ TEST(TrainerAllocations, NgdqnCgStepsAllocateNothing) {
 
 TEST(TrainerAllocations, DqnWithTargetNetworkStepsAllocateNothing) {
   expect_no_allocations("dqn-target");
+}
+
+TEST(TrainerAllocations, OnTheBlasMatrixMultiplyOurCodeStillAllocatesNothing) {
+  for (const char* preset : {"ngdqn-minresqlp", "ngdqn-cg", "dqn-target"}) {
+    SCOPED_TRACE(preset);
+    expect_no_allocations(preset, GemmBackend::blas);
+  }
 }

@@ -181,13 +181,13 @@ TEST(SweepLocal, RunsEveryRunSkipsFinishedOnesAndWritesTheAnalysis) {
 }
 
 // A run with a time budget stops there and is done; raising the budget in the spec makes the
-// same command resume it from the state saved at the stop. (The network is wide enough that 400
-// episodes cannot fit in the budgets.)
+// same command resume it from the state saved at the stop. (100,000 CartPole episodes, eight
+// steps and an update each at the least, cannot fit in the budgets on any machine.)
 TEST(SweepLocal, ARunStopsAtItsTimeBudgetAndARaisedBudgetResumesIt) {
   ScratchFolder dir;
   json j = {{"name", "budget"},         {"envs", {"CartPole-v0"}},
             {"presets", {"ngdqn-cg"}},  {"seeds", {1}},
-            {"episodes", 400},          {"set", {{"hidden_layers", {256}}}},
+            {"episodes", 100000},       {"set", {{"hidden_layers", {256}}}},
             {"checkpoint_every", 1000}, {"time_budget", 1}};
   const auto spec = write_spec(dir / "budget.json", j);
   const auto out = dir / "sw";
@@ -198,7 +198,7 @@ TEST(SweepLocal, ARunStopsAtItsTimeBudgetAndARaisedBudgetResumesIt) {
   auto summary = read_json(folder / "summary.json");
   EXPECT_EQ(summary["status"], "time_budget");
   const auto first = summary["episodes"].get<std::int64_t>();
-  EXPECT_LT(first, 400);
+  EXPECT_LT(first, 100000);
   auto st = status_of(out);
   EXPECT_EQ(st["counts"]["done"], 1) << st.dump();
   EXPECT_EQ(st["runs"][0]["stopped_at_budget"], true);

@@ -49,6 +49,14 @@ int blas_threads();
 /// DYNAMIC_ARCH NO_AFFINITY Haswell MAX_THREADS=64".
 std::string blas_version();
 
+/// The kernel family OpenBLAS chose for this processor (its core name: "Haswell", "SkylakeX",
+/// "Cooperlake", "SapphireRapids", …; OPENBLAS_CORETYPE in the environment overrides its choice).
+std::string blas_core();
+
+/// Whether that kernel family computes on 512-bit vectors (the AVX-512 cores), i.e. whether the
+/// BLAS's GEMM is at least as wide as an AVX-512 build's own.
+bool blas_core_is_avx512();
+
 namespace detail {
 /// Applies the default thread count once, unless set_blas_threads ran first. Every kernel below
 /// calls it; so does CHOLMOD's wrapper before it factorises.
