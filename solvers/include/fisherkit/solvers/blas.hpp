@@ -1,9 +1,10 @@
 #pragma once
 // The BLAS and LAPACK under the dense methods (OpenBLAS, the library CHOLMOD already runs on):
 // its thread count, its version, and the few kernels the methods call on Eigen's column-major
-// matrices. On this project's machine (Eigen built without -march, OpenBLAS's Haswell kernels)
-// Eigen's own kernels run the products and factorisations of an exact step 2.5× (dsyevd) to over
-// 10× (JᵀJ by dsyrk) slower at p = 450, so those run here.
+// matrices. Eigen's own factorisations and eigensolvers run an exact step's work 2.5× (dsyevd) to
+// over 10× (JᵀJ by dsyrk, against a build without -march) slower at p = 450, so those run here;
+// blas_core() says which kernel family OpenBLAS picked (OPENBLAS_CORETYPE can pin it), which the
+// fisher library's network passes follow (fisher/gemm_backend.hpp).
 //
 // Threads. OpenBLAS starts one thread per core and its idle threads spin between calls; at the
 // sizes of a Q-network's Fisher matrix that costs more than it gains on a shared machine, and a
