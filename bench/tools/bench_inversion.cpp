@@ -26,6 +26,7 @@
 #include <fisherkit/bench/run_json.hpp>
 #include <fisherkit/bench/study_files.hpp>
 #include <fisherkit/fisher/fisher_log.hpp>
+#include <fisherkit/fisher/gemm_backend.hpp>
 #include <fisherkit/solvers/blas.hpp>
 #include <fisherkit/solvers/method_registry.hpp>
 
@@ -491,6 +492,7 @@ int main(int argc, char** argv) {
   std::int64_t updates = 0;
   try {
     try {
+      (void)fisher::gemm_backend();  // a bad FISHERKIT_GEMM is bad input, before any file
       bench::RunSettings budget;
       budget_settings(cli, bench::RunSettings{}, budget);
       (void)bench::study_options(budget);

@@ -86,7 +86,7 @@ TEST(GemmBackend, AutomaticIsTheBlasUnlessOnlyThisBuildIsAvx512) {
   EXPECT_FALSE(solvers::blas_core().empty());
 }
 
-TEST(GemmBackend, AnUnknownFisherkitGemmIsRefusedBeforeATrainingRunWritesAnything) {
+TEST(GemmBackend, AnUnknownFisherkitGemmIsRefusedBeforeARunOrAStudyWritesAnything) {
   const test_support::ScratchFolder scratch("gemm_backend");
   const std::filesystem::path dir = scratch / "run";
   const auto r = test_support::run_program(
@@ -94,6 +94,12 @@ TEST(GemmBackend, AnUnknownFisherkitGemmIsRefusedBeforeATrainingRunWritesAnythin
                        "dqn", "--env", "CartPole-v0", "--episodes", "1", "--out", dir.string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, ::testing::HasSubstr("FISHERKIT_GEMM=mkl: expected eigen, blas or automatic"));
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  const auto study = test_support::run_program(
+      "/usr/bin/env", {"FISHERKIT_GEMM=mkl", test_support::tool_path("bench_inversion"),
+                       "--episodes", "1", "--out", dir.string()});
+  EXPECT_EQ(study.exit_code, 2) << study.err;
+  EXPECT_THAT(study.err, ::testing::HasSubstr("FISHERKIT_GEMM=mkl"));
   EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
