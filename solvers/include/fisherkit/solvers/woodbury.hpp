@@ -122,19 +122,27 @@ class WoodburySolver {
     }
   }
 
-  std::optional<SolveResult> solve_cotangent_impl(ConstVectorRef c, double damping,
-                                                  SolveResult& r) {
+  // What both forms check before solving: a finite input (named `what`) and Gram, a zero input
+  // (the zero solution), and the factor of s G + d I. An early result, or nullopt to go on.
+  std::optional<SolveResult> checked_and_factored(ConstVectorRef input, const char* what,
+                                                  double damping) {
     const Eigen::Index p = size();
-    if (!c.allFinite()) {
+    if (!input.allFinite()) {
       return detail::failure(p, Status::non_finite,
-                             "woodbury: the cotangent c (b = Jᵀ c) has a non-finite entry");
+                             std::string("woodbury: ") + what + " has a non-finite entry");
     }
     if (!gram_finite_) {
       return detail::failure(p, Status::non_finite,
                              "woodbury: the Gram matrix J Jᵀ has a non-finite entry");
     }
-    if (c.isZero(0)) return detail::zero_solution(p);
-    if (auto failed = factorize(damping)) return failed;
+    if (input.isZero(0)) return detail::zero_solution(p);
+    return factorize(damping);
+  }
+
+  std::optional<SolveResult> solve_cotangent_impl(ConstVectorRef c, double damping,
+                                                  SolveResult& r) {
+    const Eigen::Index p = size();
+    if (auto stop = checked_and_factored(c, "the cotangent c (b = Jᵀ c)", damping)) return stop;
 
     r.stats = SolveStats{};
     u_ = c;
@@ -171,16 +179,7 @@ class WoodburySolver {
   // The solution into r; a failure is returned instead.
   std::optional<SolveResult> solve_impl(ConstVectorRef b, double damping, SolveResult& r) {
     const Eigen::Index p = size();
-    if (!b.allFinite()) {
-      return detail::failure(p, Status::non_finite,
-                             "woodbury: the right-hand side b has a non-finite entry");
-    }
-    if (!gram_finite_) {
-      return detail::failure(p, Status::non_finite,
-                             "woodbury: the Gram matrix J Jᵀ has a non-finite entry");
-    }
-    if (b.isZero(0)) return detail::zero_solution(p);
-    if (auto failed = factorize(damping)) return failed;
+    if (auto stop = checked_and_factored(b, "the right-hand side b", damping)) return stop;
 
     r.stats = SolveStats{};
     r.x.resize(p);
