@@ -27,23 +27,8 @@ inline Packet load(const double* p) {
 inline void store(double* p, Packet v) {
   _mm512_storeu_pd(p, v);
 }
-inline Packet tanh_packet(Packet v) {
-  return Sleef_tanhd8_u10avx512f(v);
-}
-constexpr std::string_view kName = FISHERKIT_SLEEF_VERSION " Sleef_tanhd8_u10avx512f (8 doubles)";
-#elif defined(__AVX2__) && defined(__FMA__)
-constexpr std::size_t kLanes = 4;
-using Packet = __m256d;
-inline Packet load(const double* p) {
-  return _mm256_loadu_pd(p);
-}
-inline void store(double* p, Packet v) {
-  _mm256_storeu_pd(p, v);
-}
-inline Packet tanh_packet(Packet v) {
-  return Sleef_tanhd4_u10avx2(v);
-}
-constexpr std::string_view kName = FISHERKIT_SLEEF_VERSION " Sleef_tanhd4_u10avx2 (4 doubles)";
+#define FISHERKIT_SLEEF_TANH Sleef_tanhd8_u10avx512f
+#define FISHERKIT_SLEEF_LANES "8 doubles"
 #elif defined(__AVX__)
 constexpr std::size_t kLanes = 4;
 using Packet = __m256d;
@@ -53,23 +38,12 @@ inline Packet load(const double* p) {
 inline void store(double* p, Packet v) {
   _mm256_storeu_pd(p, v);
 }
-inline Packet tanh_packet(Packet v) {
-  return Sleef_tanhd4_u10avx(v);
-}
-constexpr std::string_view kName = FISHERKIT_SLEEF_VERSION " Sleef_tanhd4_u10avx (4 doubles)";
-#elif defined(__SSE4_1__)
-constexpr std::size_t kLanes = 2;
-using Packet = __m128d;
-inline Packet load(const double* p) {
-  return _mm_loadu_pd(p);
-}
-inline void store(double* p, Packet v) {
-  _mm_storeu_pd(p, v);
-}
-inline Packet tanh_packet(Packet v) {
-  return Sleef_tanhd2_u10sse4(v);
-}
-constexpr std::string_view kName = FISHERKIT_SLEEF_VERSION " Sleef_tanhd2_u10sse4 (2 doubles)";
+#if defined(__AVX2__) && defined(__FMA__)
+#define FISHERKIT_SLEEF_TANH Sleef_tanhd4_u10avx2
+#else
+#define FISHERKIT_SLEEF_TANH Sleef_tanhd4_u10avx
+#endif
+#define FISHERKIT_SLEEF_LANES "4 doubles"
 #elif defined(__SSE2__)
 constexpr std::size_t kLanes = 2;
 using Packet = __m128d;
@@ -79,10 +53,12 @@ inline Packet load(const double* p) {
 inline void store(double* p, Packet v) {
   _mm_storeu_pd(p, v);
 }
-inline Packet tanh_packet(Packet v) {
-  return Sleef_tanhd2_u10sse2(v);
-}
-constexpr std::string_view kName = FISHERKIT_SLEEF_VERSION " Sleef_tanhd2_u10sse2 (2 doubles)";
+#if defined(__SSE4_1__)
+#define FISHERKIT_SLEEF_TANH Sleef_tanhd2_u10sse4
+#else
+#define FISHERKIT_SLEEF_TANH Sleef_tanhd2_u10sse2
+#endif
+#define FISHERKIT_SLEEF_LANES "2 doubles"
 #else
 // No x86 vector unit the header declares functions for: SLEEF's scalar function, the same
 // algorithm one element at a time.
@@ -94,11 +70,15 @@ inline Packet load(const double* p) {
 inline void store(double* p, Packet v) {
   *p = v;
 }
-inline Packet tanh_packet(Packet v) {
-  return Sleef_tanh_u10(v);
-}
-constexpr std::string_view kName = FISHERKIT_SLEEF_VERSION " Sleef_tanh_u10 (1 double)";
+#define FISHERKIT_SLEEF_TANH Sleef_tanh_u10
+#define FISHERKIT_SLEEF_LANES "1 double"
 #endif
+
+inline Packet tanh_packet(Packet v) {
+  return FISHERKIT_SLEEF_TANH(v);
+}
+constexpr std::string_view kName = FISHERKIT_SLEEF_VERSION
+    " " FISHERKIT_STRINGIFY(FISHERKIT_SLEEF_TANH) " (" FISHERKIT_SLEEF_LANES ")";
 
 }  // namespace
 
