@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iterator>
@@ -59,11 +60,29 @@ std::string mtime_utc(const fs::path& file) {
   return buf;
 }
 
+// Seconds as a person reads a run's length: "45 s", "12.5 min", "6 h", "1.23 h".
+std::string duration(double seconds) {
+  char buf[32];
+  if (seconds < 120)
+    std::snprintf(buf, sizeof buf, "%.3g s", seconds);
+  else if (seconds < 7200)
+    std::snprintf(buf, sizeof buf, "%.3g min", seconds / 60);
+  else
+    std::snprintf(buf, sizeof buf, "%.3g h", seconds / 3600);
+  return buf;
+}
+
+// A budgeted run's progress is as much its training time as its episodes: the budget, not the
+// episode count, is what ends it. Without a checkpoint that time is lost (the run restarts).
 std::string progress(const RunFolderState& f, const PlannedRun& run) {
-  return std::to_string(f.episodes_done) + "/" + std::to_string(run.episodes) + " episodes" +
-         (f.stopped_at_budget
-              ? " (stopped at its time budget, " + std::to_string(run.time_budget_seconds) + " s)"
-              : "");
+  std::string s =
+      std::to_string(f.episodes_done) + "/" + std::to_string(run.episodes) + " episodes";
+  if (f.stopped_at_budget)
+    s += " (stopped at its time budget, " + duration(run.time_budget_seconds) + ")";
+  else if (run.time_budget_seconds > 0 && f.training_seconds > 0 && (f.checkpoint || f.locked))
+    s += " (" + duration(f.training_seconds) + " of its " + duration(run.time_budget_seconds) +
+         " time budget)";
+  return s;
 }
 
 }  // namespace
@@ -159,6 +178,7 @@ RunFolderState inspect_run(const fs::path& folder, const PlannedRun& run) {
     const double wall = summary->contains("wall_seconds") && (*summary)["wall_seconds"].is_number()
                             ? (*summary)["wall_seconds"].get<double>()
                             : 0.0;
+    s.training_seconds = wall;
     s.stopped_at_budget = s.summary_status == "time_budget" && run.time_budget_seconds > 0 &&
                           wall >= run.time_budget_seconds && s.config_difference.empty();
     s.completed = (s.summary_status == "completed" && all && s.config_difference.empty()) ||
@@ -381,6 +401,7 @@ json status_json(const SweepStatus& st) {
               {"episodes", r.run->episodes}};
     if (r.run->time_budget_seconds > 0) j["time_budget_seconds"] = r.run->time_budget_seconds;
     if (r.folder.stopped_at_budget) j["stopped_at_budget"] = true;
+    if (r.folder.training_seconds > 0) j["training_seconds"] = r.folder.training_seconds;
     if (r.queue) j["slurm_task"] = r.queue->task_id;
     if (r.status == RunStatus::failed) j["log_tail"] = r.log_tail;
     runs.push_back(std::move(j));

@@ -139,10 +139,24 @@ TEST(SweepStatus, ARunStoppedAtItsTimeBudgetIsDone) {
   EXPECT_EQ(report.status, fsw::RunStatus::done);
   EXPECT_EQ(report.reason, "3/10 episodes (stopped at its time budget, 60 s)");
 
-  run.time_budget_seconds = 120;  // raised
+  run.time_budget_seconds = 7200;  // raised
   s = fsw::inspect_run(folder, run);
   EXPECT_FALSE(s.completed);
+  EXPECT_EQ(s.training_seconds, 60.4);
   EXPECT_EQ(fsw::classify(run, s, std::nullopt).status, fsw::RunStatus::pending);
+  // The training time it has used counts only when a checkpoint carries it on.
+  EXPECT_EQ(fsw::classify(run, s, std::nullopt).reason,
+            "partly done: 3/10 episodes, restarts (no checkpoint)");
+  write_file(folder / "checkpoint.bin", "x");
+  s = fsw::inspect_run(folder, run);
+  EXPECT_EQ(fsw::classify(run, s, std::nullopt).reason,
+            "partly done: 3/10 episodes (60.4 s of its 2 h time budget), resumes from its "
+            "checkpoint");
+  write_file(folder / "summary.json",
+             json{{"status", "running"}, {"episodes", 3}, {"wall_seconds", 3000}}.dump());
+  EXPECT_EQ(fsw::classify(run, fsw::inspect_run(folder, run), std::nullopt).reason,
+            "partly done: 3/10 episodes (50 min of its 2 h time budget), resumes from its "
+            "checkpoint");
   run.time_budget_seconds = 0;  // dropped
   EXPECT_FALSE(fsw::inspect_run(folder, run).completed);
 }

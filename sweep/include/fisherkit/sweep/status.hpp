@@ -53,6 +53,7 @@ struct RunFolderState {
   std::string summary_message;
   bool completed = false;  ///< summary "completed" with the planned episodes, or at the budget
   bool stopped_at_budget = false;  ///< completed by reaching the planned time budget
+  double training_seconds = 0;     ///< summary.json's wall_seconds: training time so far
   std::int64_t episodes_done = 0;  ///< rows of episodes.csv
   bool checkpoint = false;
   bool locked = false;      ///< a live process holds its lock
