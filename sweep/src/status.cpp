@@ -3,13 +3,14 @@
 #include "fisherkit/sweep/process.hpp"
 #include "fisherkit/sweep/slurm.hpp"
 
+#include "fisherkit/agent/progress.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iterator>
@@ -60,28 +61,16 @@ std::string mtime_utc(const fs::path& file) {
   return buf;
 }
 
-// Seconds as a person reads a run's length: "45 s", "12.5 min", "6 h", "1.23 h".
-std::string duration(double seconds) {
-  char buf[32];
-  if (seconds < 120)
-    std::snprintf(buf, sizeof buf, "%.3g s", seconds);
-  else if (seconds < 7200)
-    std::snprintf(buf, sizeof buf, "%.3g min", seconds / 60);
-  else
-    std::snprintf(buf, sizeof buf, "%.3g h", seconds / 3600);
-  return buf;
-}
-
 // A budgeted run's progress is as much its training time as its episodes: the budget, not the
 // episode count, is what ends it. Without a checkpoint that time is lost (the run restarts).
 std::string progress(const RunFolderState& f, const PlannedRun& run) {
   std::string s =
       std::to_string(f.episodes_done) + "/" + std::to_string(run.episodes) + " episodes";
   if (f.stopped_at_budget)
-    s += " (stopped at its time budget, " + duration(run.time_budget_seconds) + ")";
+    s += " (stopped at its time budget, " + agent::format_duration(run.time_budget_seconds) + ")";
   else if (run.time_budget_seconds > 0 && f.training_seconds > 0 && (f.checkpoint || f.locked))
-    s += " (" + duration(f.training_seconds) + " of its " + duration(run.time_budget_seconds) +
-         " time budget)";
+    s += " (" + agent::format_duration(f.training_seconds) + " of its " +
+         agent::format_duration(run.time_budget_seconds) + " time budget)";
   return s;
 }
 

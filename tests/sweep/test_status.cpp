@@ -137,7 +137,7 @@ TEST(SweepStatus, ARunStoppedAtItsTimeBudgetIsDone) {
   EXPECT_TRUE(s.stopped_at_budget);
   const auto report = fsw::classify(run, s, std::nullopt);
   EXPECT_EQ(report.status, fsw::RunStatus::done);
-  EXPECT_EQ(report.reason, "3/10 episodes (stopped at its time budget, 60 s)");
+  EXPECT_EQ(report.reason, "3/10 episodes (stopped at its time budget, 1m00s)");
 
   run.time_budget_seconds = 7200;  // raised
   s = fsw::inspect_run(folder, run);
@@ -150,12 +150,12 @@ TEST(SweepStatus, ARunStoppedAtItsTimeBudgetIsDone) {
   write_file(folder / "checkpoint.bin", "x");
   s = fsw::inspect_run(folder, run);
   EXPECT_EQ(fsw::classify(run, s, std::nullopt).reason,
-            "partly done: 3/10 episodes (60.4 s of its 2 h time budget), resumes from its "
+            "partly done: 3/10 episodes (1m00s of its 2h00m time budget), resumes from its "
             "checkpoint");
   write_file(folder / "summary.json",
              json{{"status", "running"}, {"episodes", 3}, {"wall_seconds", 3000}}.dump());
   EXPECT_EQ(fsw::classify(run, fsw::inspect_run(folder, run), std::nullopt).reason,
-            "partly done: 3/10 episodes (50 min of its 2 h time budget), resumes from its "
+            "partly done: 3/10 episodes (50m00s of its 2h00m time budget), resumes from its "
             "checkpoint");
   run.time_budget_seconds = 0;  // dropped
   EXPECT_FALSE(fsw::inspect_run(folder, run).completed);

@@ -204,7 +204,7 @@ TEST(SweepLocal, ARunStopsAtItsTimeBudgetAndARaisedBudgetResumesIt) {
   EXPECT_EQ(st["runs"][0]["stopped_at_budget"], true);
   r = sweep({"status", out.string()});
   EXPECT_THAT(r.out, AllOf(HasSubstr("done at the time budget (1):"),
-                           HasSubstr("episodes (stopped at its time budget, 1 s)")));
+                           HasSubstr("episodes (stopped at its time budget, 1s)")));
 
   r = sweep({"run", spec.string(), "--out", out.string(), "--no-analysis"});
   EXPECT_THAT(r.err, HasSubstr("1 runs: 1 done already, 0 to run"));
