@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "fisherkit/analysis/output.hpp"
 #include "fisherkit/analysis/runs.hpp"
@@ -79,7 +80,7 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
                                                      const RunsAnalysis& analysis,
                                                      const std::filesystem::path& out_dir,
                                                      const GnuplotOptions& gnuplot,
-                                                     std::size_t window) {
+                                                     std::size_t window, bool paper_reference) {
   const auto envs = envs_of(analysis);
   const auto colours = preset_colours(analysis);
   const std::string w = std::to_string(window);
@@ -214,6 +215,24 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
     boxes += "\n\n";
   }
   write("best100_boxplot.dat", boxes);
+  // The paper's scores in the same block order, so that a group's index finds its own.
+  std::vector<std::optional<PaperScore>> paper(analysis.groups.size());
+  if (paper_reference) {
+    std::string rows =
+        "# The paper's Figure 2 score of each group (../shared/reference/ngdqn.md §7). Columns: "
+        "median low high (NaN: the paper has none). One block per group, as in "
+        "best100_boxplot.dat.\n";
+    for (std::size_t g = 0; g < analysis.groups.size(); ++g) {
+      paper[g] = paper_score_for(analysis.groups[g], window);
+      rows += "# index " + std::to_string(g) + ": " + analysis.groups[g].env + " " +
+              analysis.groups[g].label() + "\n";
+      rows += paper[g]
+                  ? format_plot_value(paper[g]->median) + " " + format_plot_value(paper[g]->low) +
+                        " " + format_plot_value(paper[g]->high) + "\n\n\n"
+                  : std::string("NaN NaN NaN\n\n\n");
+    }
+    write("best100_paper.dat", rows);
+  }
   s = "  set datafile missing NaN\n  set multiplot layout " + layout(envs.size()) + " title " +
       gnuplot_string("Best " + w +
                      "-episode average per run (box: median and IQR, whiskers: 1.5 IQR)\n") +
@@ -240,19 +259,29 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
       tics += (k ? ", " : "") + gnuplot_string(analysis.groups[members[k]].label()) + " " +
               std::to_string(k + 1);
     }
-    s += "  set xtics (" + tics + ")\n  set xrange [0.4:" + std::to_string(members.size()) +
-         ".6]\n  plot \\\n";
-    std::string points;
+    std::string boxplots, points, references;
     for (std::size_t k = 0; k < members.size(); ++k) {
       const auto g = members[k];
       const std::size_t colour = colours.at(analysis.groups[g].label());
-      s += "    'best100_boxplot.dat' index " + std::to_string(g) + " using (" +
-           std::to_string(k + 1) + "):2 with boxplot lc rgb " + solid(colour) + ", \\\n";
+      boxplots += "    'best100_boxplot.dat' index " + std::to_string(g) + " using (" +
+                  std::to_string(k + 1) + "):2 with boxplot lc rgb " + solid(colour) +
+                  " notitle, \\\n";
       points += "    'best100_boxplot.dat' index " + std::to_string(g) + " using (" +
                 std::to_string(k + 1) + "+0.15):2 with points pt 6 ps 1.2 lc rgb " +
-                faint(colour, "40") + ", \\\n";
+                faint(colour, "40") + " notitle, \\\n";
+      if (paper[g]) {
+        // Left of the box, in black: the paper's median (diamond) and the spread it gives.
+        references += "    'best100_paper.dat' index " + std::to_string(g) + " using (" +
+                      std::to_string(k + 1) +
+                      "-0.33):1:2:3 with yerrorbars pt 13 ps 1.6 lw 1.5 lc rgb \"black\" " +
+                      (references.empty() ? "title \"paper (median and spread, ngdqn.md §7)\""
+                                          : std::string("notitle")) +
+                      ", \\\n";
+      }
     }
-    s += points;
+    s += std::string(references.empty() ? "  unset key\n" : "  set key below\n") + "  set xtics (" +
+         tics + ")\n  set xrange [0.4:" + std::to_string(members.size()) + ".6]\n  plot \\\n" +
+         boxplots + points + references;
     s.erase(s.size() - 4);
     s += "\n  set xrange [*:*]\n";
   }

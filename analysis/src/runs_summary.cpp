@@ -147,7 +147,12 @@ RunsAnalysis analyze_runs(const std::vector<RunData>& runs, std::size_t window) 
   return analysis;
 }
 
-Json runs_summary_json(const RunsAnalysis& analysis, std::size_t window) {
+std::optional<PaperScore> paper_score_for(const GroupResult& group, std::size_t window) {
+  if (window != 100 || !group.settings.empty()) return std::nullopt;
+  return paper_figure2_score(group.env, group.preset);
+}
+
+Json runs_summary_json(const RunsAnalysis& analysis, std::size_t window, bool paper_reference) {
   Json j;
   j["score"] = "best " + std::to_string(window) +
                "-episode average: the largest mean return over every complete window of " +
@@ -163,6 +168,17 @@ Json runs_summary_json(const RunsAnalysis& analysis, std::size_t window) {
     e["scored_runs"] = g.scored_runs;
     e["best_average"] = to_json(g.best_average);
     e["settings"] = g.settings;
+    if (paper_reference) {
+      if (const auto p = paper_score_for(g, window)) {
+        e["paper"] = {{"median", p->median},
+                      {"low", p->low},
+                      {"high", p->high},
+                      {"spread", p->spread},
+                      {"approximate", p->approximate}};
+      } else {
+        e["paper"] = nullptr;
+      }
+    }
     groups.push_back(std::move(e));
   }
   j["groups"] = std::move(groups);
@@ -217,15 +233,17 @@ std::string groups_csv(const RunsAnalysis& analysis) {
   return out;
 }
 
-std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window) {
+std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window, bool paper_reference) {
   const std::string w = std::to_string(window);
   // A Settings column only when some group has settings (runs that differ by more than seeds).
   const bool with_settings = std::any_of(analysis.groups.begin(), analysis.groups.end(),
                                          [](const GroupResult& g) { return !g.settings.empty(); });
   std::string md = "## Best " + w + "-episode averages\n\n";
   md += std::string("| Env | Preset | ") + (with_settings ? "Settings | " : "") +
-        "runs | mean | median | IQR [Q1, Q3] | min | max |\n";
-  md += std::string("|---|---|") + (with_settings ? "---|" : "") + "---|---|---|---|---|---|\n";
+        "runs | mean | median | IQR [Q1, Q3] | min | max |" +
+        (paper_reference ? " paper (ngdqn.md §7) |" : "") + "\n";
+  md += std::string("|---|---|") + (with_settings ? "---|" : "") + "---|---|---|---|---|---|" +
+        (paper_reference ? "---|" : "") + "\n";
   for (const auto& g : analysis.groups) {
     const auto& s = g.best_average;
     std::string runs = std::to_string(g.scored_runs);
@@ -234,7 +252,13 @@ std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window) {
           (with_settings ? (g.settings.empty() ? "–" : g.settings) + " | " : "") + runs + " | " +
           format_short(s.mean) + " | " + format_short(s.median) + " | " + format_short(s.iqr()) +
           " [" + format_short(s.q1) + ", " + format_short(s.q3) + "] | " + format_short(s.min) +
-          " | " + format_short(s.max) + " |\n";
+          " | " + format_short(s.max) + " |";
+    if (paper_reference) {
+      const auto p = paper_score_for(g, window);
+      md += " " + (p ? paper_score_text(*p) + ", " + std::string(p->spread) : std::string("–")) +
+            " |";
+    }
+    md += "\n";
   }
   md += "\n| Run | Env | Preset | seed | episodes | steps | best " + w +
         " | summary.json | wall time (s) |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -256,6 +280,11 @@ std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window) {
         " consecutive episodes, the last window included (Gym's rule), recomputed from "
         "episodes.csv. Quantiles: " +
         std::string(kQuantileDefinition) + ".\n";
+  if (paper_reference)
+    md +=
+        "\nPaper: the best 100-episode averages of the paper's Figure 2 (10 runs per method) as "
+        "../shared/reference/ngdqn.md §7 gives them, median (spread); ≈ where read off the "
+        "published plot. Only for the paper's own (env, preset) pairs, nothing else varied.\n";
   return md;
 }
 

@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   runs->add_option("--window", window, "scoring and moving-average window in episodes (Gym: 100)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  bool runs_paper = false;
+  runs->add_flag("--paper-reference", runs_paper,
+                 "set the paper's Figure 2 scores (ngdqn.md §7) beside the groups it ran: a "
+                 "column in summary.md, \"paper\" in summary.json, markers in the box plot");
 
   try {
     app.parse(argc, argv);
@@ -83,6 +87,13 @@ int main(int argc, char** argv) {
       options.figures = !runs_no_figures;
       options.gnuplot.executable = gnuplot;
       options.window = window;
+      options.paper_reference = runs_paper;
+      if (runs_paper && window != 100) {
+        std::cerr << "analyze: --paper-reference compares best 100-episode averages, the paper's "
+                     "score; --window is "
+                  << window << "\n";
+        return 2;
+      }
       const auto folders = fa::expand_run_folders({run_dirs.begin(), run_dirs.end()});
       const auto report = fa::summarize_runs(folders, options);
       for (const auto& r : report.analysis.runs) {
@@ -95,7 +106,7 @@ int main(int argc, char** argv) {
         }
       }
       list(report.written);
-      std::cout << fa::runs_markdown(report.analysis, window);
+      std::cout << fa::runs_markdown(report.analysis, window, runs_paper);
     }
   } catch (const fa::InputError& e) {
     std::cerr << "analyze: bad input: " << e.what() << "\n";

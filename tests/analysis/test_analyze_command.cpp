@@ -112,3 +112,22 @@ TEST(AnalyzeCommand, RunsSummarisesRunFoldersAndRejectsBadOnes) {
   EXPECT_THAT(bad.err, HasSubstr("episodes.csv:2: expected 3 fields"));
   EXPECT_THAT(read_file(dir / "out" / "groups.csv"), HasSubstr("70.5"));
 }
+
+TEST(AnalyzeCommand, PaperReferenceAddsThePapersScoresAndNeedsItsWindow) {
+  ScratchFolder dir;
+  const auto run = dir / "run1";
+  write_file(run / "config.json", R"({"preset": "ngdqn-cg", "env": "CartPole-v0", "seed": 1})");
+  std::string csv = "episode,steps,return\n";
+  for (int i = 1; i <= 120; ++i) csv += std::to_string(i) + ",10,200\n";
+  write_file(run / "episodes.csv", csv);
+  const auto o =
+      analyze("runs " + run.string() + " --out " + (dir / "out").string() + " --paper-reference");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("| ≈ 200, read off the published box plot |"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "best100_paper.dat"));
+  const auto bad = analyze("runs " + run.string() + " --out " + (dir / "other").string() +
+                           " --paper-reference --window 50");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--paper-reference compares best 100-episode averages"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "other"));
+}

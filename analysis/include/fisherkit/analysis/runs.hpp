@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fisherkit/analysis/gnuplot.hpp"
+#include "fisherkit/analysis/paper_figure2.hpp"
 #include "fisherkit/analysis/statistics.hpp"
 
 namespace fisherkit::analysis {
@@ -98,31 +99,44 @@ struct RunsAnalysis {
 
 RunsAnalysis analyze_runs(const std::vector<RunData>& runs, std::size_t window = 100);
 
-nlohmann::ordered_json runs_summary_json(const RunsAnalysis& analysis, std::size_t window = 100);
+/// The paper's Figure 2 score to set beside a group: only for a group the paper ran (its env and
+/// preset, nothing else varied) scored by the paper's 100-episode window.
+std::optional<PaperScore> paper_score_for(const GroupResult& group, std::size_t window);
+
+/// With `paper_reference`, each group the paper ran carries its score ("paper").
+nlohmann::ordered_json runs_summary_json(const RunsAnalysis& analysis, std::size_t window = 100,
+                                         bool paper_reference = false);
 /// runs.csv: label,env,preset,seed,episodes,total_steps,best_average,reported_best_average,
 /// reported_compared,reported_agrees,mean_solve_seconds,wall_seconds,settings (empty field: no
 /// value)
 std::string runs_csv(const RunsAnalysis& analysis);
 /// groups.csv: env,preset,runs,scored_runs,mean,median,q1,q3,iqr,min,max,settings
 std::string groups_csv(const RunsAnalysis& analysis);
-std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window = 100);
+/// With `paper_reference`, the groups table gains a column of the paper's scores.
+std::string runs_markdown(const RunsAnalysis& analysis, std::size_t window = 100,
+                          bool paper_reference = false);
 
 /// Writes training_curves.dat/.gp (one panel per env: per preset the mean over seeds of the runs'
 /// `window`-episode moving averages with a band from Q1 to Q3), training_runs.dat/.gp (each run's
 /// moving average) and best100_boxplot.dat/.gp (one panel per env: a box per preset of the best
-/// averages, every run as a point, as in the paper's Figure 2) and runs gnuplot on each, making
-/// PNG and SVG. Returns the files written. PlotError if gnuplot fails.
+/// averages, every run as a point, as in the paper's Figure 2; with `paper_reference` the paper's
+/// median and spread beside each box it has, from best100_paper.dat) and runs gnuplot on each,
+/// making PNG and SVG. Returns the files written. PlotError if gnuplot fails.
 std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>& runs,
                                                      const RunsAnalysis& analysis,
                                                      const std::filesystem::path& out_dir,
                                                      const GnuplotOptions& gnuplot = {},
-                                                     std::size_t window = 100);
+                                                     std::size_t window = 100,
+                                                     bool paper_reference = false);
 
 struct RunsOptions {
   std::filesystem::path out_dir;  ///< required
   bool figures = true;
   GnuplotOptions gnuplot;
   std::size_t window = 100;  ///< the scoring and moving-average window (Gym: 100)
+  /// The paper's Figure 2 scores beside the groups it ran, in the tables and the box plot; needs
+  /// window 100 (std::invalid_argument otherwise), the paper's score.
+  bool paper_reference = false;
 };
 
 struct RunsReport {
