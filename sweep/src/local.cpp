@@ -216,13 +216,14 @@ int execute_one(const Plan& plan, const PlannedRun& run, const ExecContext& cont
   return 128 + exit->signal.value_or(0);
 }
 
-std::string write_analysis(const fs::path& sweep_dir, bool figures) {
+std::string write_analysis(const fs::path& sweep_dir, bool figures, bool paper_reference) {
   try {
     const auto folders = analysis::find_run_folders(runs_dir(sweep_dir));
     if (folders.empty()) return "no run folder holds episodes yet";
     analysis::RunsOptions options;
     options.out_dir = analysis_dir(sweep_dir);
     options.figures = figures;
+    options.paper_reference = paper_reference;
     analysis::summarize_runs(folders, options);
     return "";
   } catch (const analysis::PlotError& e) {
@@ -348,7 +349,8 @@ int run_local(const Plan& plan, const std::vector<const PlannedRun*>& runs,
   for (const auto& f : failures) log << "sweep: failed: " << f << "\n";
   int code = failed > 0 ? 1 : 0;
   if (options.analysis) {
-    const auto problem = write_analysis(context.sweep_dir, options.figures);
+    const auto problem =
+        write_analysis(context.sweep_dir, options.figures, plan.spec.paper_reference);
     if (problem.empty()) {
       log << "sweep: analysis in " << analysis_dir(context.sweep_dir).string() << std::endl;
     } else {

@@ -114,7 +114,8 @@ SubmissionScripts make_submission(const Plan& plan, const std::vector<const Plan
   common(g);
   g << "set -euo pipefail\n"
     << "exec " << shell_quote(analyze_exe.string()) << " runs " << shell_quote(sweep_dir.string())
-    << " --out " << shell_quote(analysis_dir(sweep_dir).string()) << "\n";
+    << " --out " << shell_quote(analysis_dir(sweep_dir).string())
+    << (plan.spec.paper_reference ? " --paper-reference" : "") << "\n";
   s.aggregate_script = g.str();
   s.array_sbatch = {"--parsable"};
   s.aggregate_sbatch = {"--parsable", "--kill-on-invalid-dep=yes"};

@@ -246,7 +246,8 @@ const std::vector<std::string>& spec_keys() {
                                                 "checkpoint_every",
                                                 "log_fisher",
                                                 "log_every",
-                                                "log_episodes"};
+                                                "log_episodes",
+                                                "paper_reference"};
   return keys;
 }
 
@@ -285,6 +286,12 @@ Spec parse_spec(const json& j, const std::string& default_name) {
       check.add("log_fisher: expected true or false, got " + j["log_fisher"].dump());
     else
       spec.log_fisher = j["log_fisher"].get<bool>();
+  }
+  if (j.contains("paper_reference")) {
+    if (!j["paper_reference"].is_boolean())
+      check.add("paper_reference: expected true or false, got " + j["paper_reference"].dump());
+    else
+      spec.paper_reference = j["paper_reference"].get<bool>();
   }
   for (const char* key : {"log_every", "log_episodes"}) {
     if (!j.contains(key)) continue;

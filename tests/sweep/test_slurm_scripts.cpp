@@ -13,11 +13,12 @@ using ::testing::Not;
 
 namespace {
 
-fsw::Plan tiny() {
+fsw::Plan tiny(bool paper_reference = false) {
   return fsw::make_plan(fsw::parse_spec({{"envs", {"CartPole-v0"}},
                                          {"presets", {"ngdqn-cg", "dqn"}},
                                          {"seeds", {1, 2, 3}},
-                                         {"episodes", 3}},
+                                         {"episodes", 3},
+                                         {"paper_reference", paper_reference}},
                                         "tiny spec"));
 }
 
@@ -63,6 +64,15 @@ TEST(SweepSlurmScripts, OneArrayTaskPerRunWithPerTaskLogs) {
                     HasSubstr("exec /opt/bin/analyze runs /data/sw --out /data/sw/analysis\n")));
   EXPECT_EQ(s.aggregate_sbatch,
             (std::vector<std::string>{"--parsable", "--kill-on-invalid-dep=yes"}));
+}
+
+TEST(SweepSlurmScripts, TheAggregationSetsThePapersScoresWhenTheSpecAsks) {
+  const auto plan = tiny(true);
+  const auto s = fsw::make_submission(plan, all(plan), "/data/sw", 1, {}, "/opt/bin/sweep",
+                                      "/opt/bin/analyze");
+  EXPECT_THAT(s.aggregate_script,
+              HasSubstr("exec /opt/bin/analyze runs /data/sw --out /data/sw/analysis "
+                        "--paper-reference\n"));
 }
 
 TEST(SweepSlurmScripts, QuotesPathsForBash) {

@@ -35,6 +35,7 @@ TEST(SweepSpec, AMinimalSpecTakesTheDefaults) {
   EXPECT_EQ(spec.name, "tiny");
   EXPECT_EQ(spec.checkpoint_every, 50);
   EXPECT_FALSE(spec.log_fisher);
+  EXPECT_FALSE(spec.paper_reference);
   ASSERT_EQ(spec.parts.size(), 1u);
   EXPECT_EQ(spec.parts[0].envs, std::vector<std::string>{"CartPole-v0"});
   EXPECT_EQ(spec.parts[0].seeds, (std::vector<std::uint64_t>{1, 2}));
@@ -55,12 +56,14 @@ TEST(SweepSpec, ReadsEveryKey) {
   j["log_fisher"] = true;
   j["log_every"] = 5;
   j["log_episodes"] = 2;
+  j["paper_reference"] = true;
   const auto spec = fsw::parse_spec(j);
   EXPECT_EQ(spec.name, "full");
   EXPECT_EQ(spec.checkpoint_every, 0);
   EXPECT_TRUE(spec.log_fisher);
   EXPECT_EQ(spec.log_every, 5);
   EXPECT_EQ(spec.log_episodes, 2);
+  EXPECT_TRUE(spec.paper_reference);
   const auto& p = spec.parts.at(0);
   EXPECT_EQ(p.episodes, 20);
   EXPECT_EQ(p.grid.at("learning_rate").size(), 2u);
@@ -119,6 +122,7 @@ TEST(SweepSpec, RefusesUnknownKeysAndBadValuesNamingEachAtOnce) {
   j["set"] = {{"gamma", json::object({{"a", 1}})}, {"seed", 4}};
   j["checkpoint_every"] = -1;
   j["log_every"] = 3;
+  j["paper_reference"] = "yes";
   const std::string all = problems(j);
   EXPECT_THAT(all, AllOf(HasSubstr("unknown key 'grdi' (known: name, description, envs"),
                          HasSubstr("presets[1]: unknown preset 'ngdqn-lbfgs' (known: "
@@ -132,7 +136,8 @@ TEST(SweepSpec, RefusesUnknownKeysAndBadValuesNamingEachAtOnce) {
                                    "of integers, got {\"a\":1}"),
                          HasSubstr("set.seed: 'seed' is not an override here (use \"seeds\")"),
                          HasSubstr("checkpoint_every: -1 is out of range"),
-                         HasSubstr("log_every: needs \"log_fisher\": true")));
+                         HasSubstr("log_every: needs \"log_fisher\": true"),
+                         HasSubstr("paper_reference: expected true or false, got \"yes\"")));
 }
 
 TEST(SweepSpec, RefusesAMissingAxisAndAKeyInBothGridAndSet) {

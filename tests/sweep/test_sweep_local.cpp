@@ -162,6 +162,19 @@ TEST(SweepLocal, RunsEveryRunSkipsFinishedOnesAndWritesTheAnalysis) {
         lines_of(read_file(fs::path(run["folder"].get<std::string>()) / "attempts.jsonl")).size(),
         1u);
 
+  // A spec asking for the paper's scores gets them in the analysis; nothing runs again.
+  EXPECT_THAT(read_file(out / "analysis" / "summary.md"), Not(HasSubstr("paper")));
+  auto with_paper = tiny_spec();
+  with_paper["paper_reference"] = true;
+  write_spec(spec, with_paper);
+  r = sweep({"run", spec.string(), "--out", out.string(), "--no-figures"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("4 runs: 4 done already, 0 to run"));
+  EXPECT_THAT(read_file(out / "analysis" / "summary.md"),
+              AllOf(HasSubstr("| paper (ngdqn.md §7) |"),
+                    HasSubstr("| ≈ 200, read off the published box plot |")));
+  EXPECT_EQ(fs::last_write_time(summary), before);
+
   // `analyze runs` reads the sweep folder directly.
   const auto a = fisherkit::test_support::run_tool(
       "analyze", {"runs", out.string(), "--out", (dir / "again").string(), "--no-figures"});

@@ -85,8 +85,9 @@ struct LocalOptions {
 int run_local(const Plan& plan, const std::vector<const PlannedRun*>& runs,
               const ExecContext& context, const LocalOptions& options, std::ostream& log);
 
-/// Writes DIR/analysis/ with the analysis library over every run folder of the sweep. Returns ""
-/// or what went wrong.
-std::string write_analysis(const std::filesystem::path& sweep_dir, bool figures);
+/// Writes DIR/analysis/ with the analysis library over every run folder of the sweep (with the
+/// paper's Figure 2 scores when `paper_reference`). Returns "" or what went wrong.
+std::string write_analysis(const std::filesystem::path& sweep_dir, bool figures,
+                           bool paper_reference = false);
 
 }  // namespace fisherkit::sweep

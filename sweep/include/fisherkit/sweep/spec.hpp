@@ -57,7 +57,10 @@ struct Spec {
   bool log_fisher = false;    ///< NGDQN runs record RUN/fisher.h5 (DQN runs have no Fisher solves)
   int log_every = 1;          ///< ngdqn --log-every
   std::optional<int> log_episodes;  ///< ngdqn --log-episodes (empty: every episode)
-  nlohmann::json source;            ///< the spec as read
+  /// The sweep's analysis sets the paper's Figure 2 scores beside the groups the paper ran
+  /// (`analyze runs --paper-reference`), locally and in the Slurm aggregation job.
+  bool paper_reference = false;
+  nlohmann::json source;  ///< the spec as read
 };
 
 /// The spec keys, top level and within a part.
