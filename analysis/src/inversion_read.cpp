@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <system_error>
 
@@ -23,12 +24,14 @@ bool is_krylov_method(const std::string& method) {
 }
 
 namespace {
-// "s12" -> 12; labels of another form sort after, in order of appearance.
+// "s12" -> 12; labels of another form (a number too long for a long among them: a corrupt or
+// hand-made file) sort after, in order of appearance.
 long setting_index(const std::string& label) {
   if (label.size() < 2 || label[0] != 's') return -1;
   long v = 0;
   for (std::size_t i = 1; i < label.size(); ++i) {
     if (label[i] < '0' || label[i] > '9') return -1;
+    if (v > (std::numeric_limits<long>::max() - 9) / 10) return -1;
     v = 10 * v + (label[i] - '0');
   }
   return v;

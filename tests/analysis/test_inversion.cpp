@@ -532,6 +532,22 @@ TEST(InversionSettings, SummarisesEveryMetricPerMethodAndSetting) {
   EXPECT_THAT(md, HasSubstr("| s3 | cg |"));
 }
 
+// Settings sort by their number (s2 before s10); any other label, a number too long to read
+// among them (a hand-made or corrupt file; the fuzzer found one), after them as it came.
+TEST(InversionSettings, OrdersSettingsByNumberAndOtherLabelsAfterThem) {
+  ScratchFolder dir;
+  std::string per_update = std::string(kPerUpdateHeader);
+  per_update.pop_back();
+  per_update += ",angle_to_cross_check,setting,rtol,maxit,damping\n";
+  for (const char* label : {"custom", "s99999999999999999999", "s10", "s2"})
+    per_update += std::string("0,0,cg,1,0.01,1e-5,3,3,1e-4,nan,") + label + ",0.01,50,6\n";
+  write_file(dir / "per_update.csv", per_update);
+  write_file(dir / "eigen.csv", std::string(kEigenHeader) + "0,6,60,60,60,60,10,30,5000,0.1\n");
+  std::vector<std::string> labels;
+  for (const auto& s : fa::read_inversion(dir.path()).settings()) labels.push_back(s.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{"s2", "s10", "custom", "s99999999999999999999"}));
+}
+
 TEST(InversionSettings, AFolderFromBeforeTheSettingsReadsAsOneSetting) {
   ScratchFolder dir;
   write_study(dir.path());
