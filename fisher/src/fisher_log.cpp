@@ -351,6 +351,17 @@ Snapshot FisherLogReader::read(std::int64_t i) const {
   detail::read_dataset(c, gid, "targets", s.targets.data(), static_cast<std::size_t>(n));
   s.grad.resize(p);
   detail::read_dataset(c, gid, "grad", s.grad.data(), static_cast<std::size_t>(p));
+  // A snapshot is a system to solve: a non-finite entry is a corrupt file, not a system.
+  const auto finite = [&](const char* dataset, const double* v, Eigen::Index size) {
+    for (Eigen::Index j = 0; j < size; ++j)
+      if (!std::isfinite(v[j]))
+        c.fail("dataset '" + std::string(dataset) + "' holds a non-finite value (" +
+               std::to_string(v[j]) + ") at element " + std::to_string(j));
+  };
+  finite("theta", s.theta.data(), p);
+  finite("states", states.data(), states.size());
+  finite("targets", s.targets.data(), n);
+  finite("grad", s.grad.data(), p);
   if (detail::has_link(c, gid, "x")) {
     SolveRecord r;
     r.x.resize(p);

@@ -16,6 +16,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <vector>
 
 // HDF5 1.10 leaks some of its own bookkeeping when it gives up on a corrupt file (inside
 // libhdf5, after our handles are closed); LeakSanitizer should not count that against us.
@@ -362,6 +364,40 @@ TEST_F(FisherLogTest, DatasetOfTheWrongShapeIsNamed) {
   } catch (const FisherLogError& e) {
     EXPECT_THAT(std::string(e.what()),
                 AllOf(HasSubstr("snapshot 1"), HasSubstr("'grad'"), HasSubstr("5 elements")));
+  }
+}
+
+// A snapshot is a system to solve: a NaN or an infinity in what defines it is a corrupt file,
+// named with the snapshot and dataset, not a Fisher operator that throws later (the fuzzer found
+// one).
+TEST_F(FisherLogTest, NonFiniteValuesInASnapshotAreNamed) {
+  for (const char* dataset : {"theta", "states", "targets", "grad"}) {
+    const std::string p = write_log(std::string("nan_") + dataset + ".h5", 2);
+    {
+      const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      ASSERT_GE(f, 0);
+      const hid_t d = H5Dopen2(f, ("/snapshots/1/" + std::string(dataset)).c_str(), H5P_DEFAULT);
+      ASSERT_GE(d, 0);
+      const hid_t space = H5Dget_space(d);
+      std::vector<double> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+      ASSERT_GE(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+      values[1] = std::numeric_limits<double>::quiet_NaN();
+      ASSERT_GE(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+      H5Sclose(space);
+      H5Dclose(d);
+      H5Fclose(f);
+    }
+    const FisherLogReader r(p);
+    EXPECT_NO_THROW(r.read(0));
+    try {
+      r.read(1);
+      ADD_FAILURE() << dataset << ": no error";
+    } catch (const FisherLogError& e) {
+      EXPECT_THAT(std::string(e.what()), AllOf(HasSubstr(p), HasSubstr("snapshot 1"),
+                                               HasSubstr("dataset '" + std::string(dataset) +
+                                                         "' holds a non-finite value"),
+                                               HasSubstr("at element 1")));
+    }
   }
 }
 
