@@ -144,7 +144,8 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
                " using 1:3:4 with filledcurves lc rgb " + solid(colour) + " notitle, \\\n";
       lines += "    'training_curves.dat' index " + std::to_string(g) +
                " using 1:2 with lines lw 2 lc rgb " + solid(colour) + " title " +
-               gnuplot_string(group.label() + " (" + std::to_string(group.runs) + " runs)") +
+               gnuplot_string(group.label() + " (" + std::to_string(group.runs) +
+                              (group.runs == 1 ? " run)" : " runs)")) +
                ", \\\n";
     }
     s += bands + lines;

@@ -137,6 +137,7 @@ TEST(PaperFigure2, TheBoxPlotMarksThePapersMedianAndSpread) {
   EXPECT_THAT(gp, HasSubstr("'best100_paper.dat' index 1 using (2-0.33):1:2:3 with yerrorbars"));
   EXPECT_THAT(gp, Not(HasSubstr("'best100_paper.dat' index 2")));  // the paper has no MountainCar
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "best100_boxplot.png"));
+  EXPECT_THAT(read_file(dir / "out" / "training_curves.gp"), HasSubstr("\"dqn (1 run)\""));
 
   fa::RunsOptions plain;
   plain.out_dir = dir / "plain";
