@@ -240,7 +240,8 @@ std::vector<std::filesystem::path> draw_runs_figures(const std::vector<RunData>&
       " font \",14\"\n";
   s += "  set grid ytics\n  set ylabel \"best " + w +
        "-episode average return\"\n  unset key\n  set style boxplot outliers pointtype 7\n"
-       "  set boxwidth 0.5\n  set style fill solid 0.3 border -1\n";
+       "  set boxwidth 0.5\n  set style fill solid 0.3 border -1\n"
+       "  set offsets 0, 0, graph 0.04, graph 0.04\n";
   for (const auto& env : envs) {
     std::vector<std::size_t> members;
     for (std::size_t g = 0; g < analysis.groups.size(); ++g) {

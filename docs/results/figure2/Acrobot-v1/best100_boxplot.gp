@@ -14,6 +14,7 @@ do for [format in "png svg"] {
   set style boxplot outliers pointtype 7
   set boxwidth 0.5
   set style fill solid 0.3 border -1
+  set offsets 0, 0, graph 0.04, graph 0.04
   set title "Acrobot-v1"
   set key below
   set xtics ("ngdqn-minresqlp" 1, "ngdqn-cg" 2, "dqn" 3, "dqn-target" 4)
