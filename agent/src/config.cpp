@@ -297,10 +297,12 @@ Config config_from_json(const nlohmann::json& j) {
   for (const auto& [key, value] : j.items())
     if (!solvers::has_field<Config>(key))
       throw std::invalid_argument("unknown field '" + key + "'");
-  // init came after the first configurations were written; those were all Glorot runs.
+  // init and damping_max came after the first configurations were written: those were all
+  // Glorot runs, and take the ceiling a new run has.
   json with_later = j;
   if (!with_later.contains("init"))
     with_later["init"] = std::string(fisher::to_string(fisher::Init::glorot));
+  if (!with_later.contains("damping_max")) with_later["damping_max"] = Config{}.damping_max;
   Config c;
   solvers::fields_from_json(with_later, c);
   validate(c);
@@ -347,6 +349,7 @@ void validate(const Config& c) {
     check(method->singular_ok || method->needs_positive_damping || c.damping > 0,
           "the " + c.solver + " solver needs damping > 0 (F alone may be singular)");
   }
+  check(c.damping <= c.damping_max, "damping must be <= damping_max");
   check(c.algorithm == Algorithm::dqn || c.target_update_every == 1,
         "NGDQN runs without a target network: target_update_every must be 1");
   // The stores' sizes follow from the environment's observations and actions; an unknown or

@@ -1,5 +1,6 @@
 #include "fisherkit/agent/damping.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,7 +13,7 @@ double lm_rho(double loss_old, double loss_new, double learning_rate, double g_d
 }
 
 double lm_update_damping(double damping, double rho, const LmDampingOptions& o) {
-  if (rho < o.lower) return damping > 0 ? damping * o.increase : o.reset;
+  if (rho < o.lower) return damping > 0 ? std::min(damping * o.increase, o.max) : o.reset;
   if (rho > o.upper && damping > o.min_for_decrease) return damping * o.decrease;
   return damping;
 }

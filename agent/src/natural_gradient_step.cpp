@@ -11,6 +11,7 @@ NaturalGradientStep::NaturalGradientStep(const Config& config, const fisher::Mlp
     : net_(net),
       beta_(config.fisher_beta),
       adapt_damping_(config.adapt_damping),
+      lm_{.max = config.damping_max},
       learning_rate_decay_(config.learning_rate_decay),
       solver_(
           NaturalGradientSolverOptions{config.solver, {config.solver_rtol, config.solver_maxit}}),
@@ -66,7 +67,7 @@ UpdateStats NaturalGradientStep::update(TrainingState& s) {
     const double loss_new =
         fisher::td_loss(net_, s.theta, batch.states, batch.actions, targets, td_ws_);
     if (!std::isfinite(loss_new)) fault(s, "non-finite TD loss after the step");
-    s.damping = lm_update_damping(s.damping, lm_rho(loss, loss_new, s.learning_rate, g_dot_x));
+    s.damping = lm_update_damping(s.damping, lm_rho(loss, loss_new, s.learning_rate, g_dot_x), lm_);
   }
   s.learning_rate *= 1.0 - learning_rate_decay_;
   return {seconds_since(t0), solve_seconds, solve_result_.stats.iterations};

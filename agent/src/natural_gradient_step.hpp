@@ -6,6 +6,7 @@
 //   α ← α (1 − decay).
 
 #include "fisherkit/agent/config.hpp"
+#include "fisherkit/agent/damping.hpp"
 #include "fisherkit/agent/natural_gradient_solver.hpp"
 #include "fisherkit/agent/trainer.hpp"
 #include "fisherkit/fisher/fisher_operator.hpp"
@@ -28,6 +29,7 @@ class NaturalGradientStep final : public UpdateStep {
   const fisher::Mlp& net_;
   double beta_;
   bool adapt_damping_;
+  LmDampingOptions lm_;
   double learning_rate_decay_;
   NaturalGradientSolver solver_;
   UpdateObserver observer_;

@@ -306,6 +306,24 @@ TEST(ConfigInit, AConfigurationWrittenBeforeTheSettingReadsAsGlorot) {
   EXPECT_THROW(config_from_json(j), std::invalid_argument);
 }
 
+TEST(ConfigDampingMax, BoundsTheInitialDampingAndReadsAsTheDefaultWhenAbsent) {
+  Config c = make_preset("ngdqn-minresqlp", "CartPole-v1");
+  EXPECT_TRUE(c.adapt_damping);
+  EXPECT_DOUBLE_EQ(c.damping_max, 1e30);
+  auto j = to_json(c);
+  j.erase("damping_max");  // a configuration written before the setting
+  EXPECT_DOUBLE_EQ(config_from_json(j).damping_max, 1e30);
+  try {
+    apply_override(c, "damping_max=1");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("damping must be <= damping_max"));
+  }
+  EXPECT_THROW(apply_override(c, "damping_max=0"), std::invalid_argument);
+  apply_override(c, "damping_max=6");
+  EXPECT_DOUBLE_EQ(c.damping_max, 6.0);
+}
+
 TEST(Seeds, EpisodeSeedsDifferAcrossEpisodesAndRunsAndRepeat) {
   EXPECT_EQ(episode_seed(1, 5), episode_seed(1, 5));
   EXPECT_NE(episode_seed(1, 5), episode_seed(1, 6));

@@ -304,6 +304,42 @@ TEST(Damping, FixedStaysAndLevenbergMarquardtMoves) {
   for (const auto& r : adapted.history()) EXPECT_GT(r.damping, 0.0);
 }
 
+TEST(Damping, TheAdaptedDampingStaysAtOrBelowItsCeiling) {
+  Config c = small("ngdqn-minresqlp");
+  c.adapt_damping = true;
+  c.learning_rate = 20;  // steps long enough to overshoot: ρ < 1/4
+  auto dampings = [](const Config& config) {
+    Trainer t(config);
+    std::vector<double> seen;
+    t.set_update_observer([&](const UpdateView& v) { seen.push_back(v.damping); });
+    t.run(10);
+    seen.push_back(t.damping());
+    return seen;
+  };
+  const auto free = dampings(c);
+  ASSERT_GT(*std::max_element(free.begin(), free.end()), 6.0);  // the rule raises d here
+  c.damping_max = 6.0;
+  const auto capped = dampings(c);
+  ASSERT_GT(capped.size(), 1u);
+  for (double d : capped) EXPECT_LE(d, 6.0);
+}
+
+TEST(Damping, ARunWhoseStepsStopChangingTheLossKeepsAFiniteDamping) {
+  // α so small that θ − α x == θ: ρ = 0 on every update, and d grows by 3/2 each time. Without
+  // the ceiling this run stopped in its 19th episode on "damping must be finite and > 0, got inf".
+  Config c = make_preset("ngdqn-cg", "LunarLander-v2");
+  c.seed = 0;
+  c.solver = "woodbury";
+  c.adapt_damping = true;
+  c.learning_rate = 1e-19;
+  c.learning_rate_decay = 0;
+  c.hidden_layers = {16};
+  c.batch_size = 32;
+  Trainer t(c);
+  ASSERT_NO_THROW(t.run(25));
+  EXPECT_DOUBLE_EQ(t.damping(), c.damping_max);
+}
+
 TEST(Faults, ANonFiniteStepStopsTheRunNamingUpdateAndEpisode) {
   Config c = small("ngdqn-minresqlp");
   c.learning_rate = 1e308;  // θ − α x overflows within a few updates

@@ -128,6 +128,7 @@ struct Config {
   int solver_maxit = 30;
   double damping = 6.0;
   bool adapt_damping = false;
+  double damping_max = 1e30;
   double fisher_beta = 1.0;
 
   // DQN (Baselines).
@@ -194,6 +195,9 @@ struct Config {
         field("solver_maxit", &C::solver_maxit, K::maxit_range, K::maxit_doc),
         field("damping", &C::damping, at_least(0), "initial damping d (Pascanu's damp)"),
         field("adapt_damping", &C::adapt_damping, "Levenberg-Marquardt rule of ngdqn.md §4"),
+        field("damping_max", &C::damping_max, greater_than(0),
+              "ceiling of the adapted damping (natSGD has none, and d then overflows once steps "
+              "stop changing the loss; past 1e30 a step no longer moves the parameters)"),
         field("fisher_beta", &C::fisher_beta, greater_than(0),
               "beta of F = (beta^2/n) J^T J (the paper drops it: 1)"),
         field("adam_beta1", &C::adam_beta1, closed_open(0, 1), "Adam's beta1"),
