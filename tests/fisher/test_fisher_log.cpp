@@ -15,6 +15,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <vector>
@@ -176,43 +177,61 @@ TEST_F(FisherLogTest, HalfWrittenTrailingSnapshotIsIgnored) {
   for (int i = 0; i < 3; ++i) expect_same_snapshot(r.read(i), make_snapshot(net_, i));
 }
 
+// Runs `write` in a forked child. The child calls its argument, `hold`, where it is to be
+// killed: the parent hears of it, runs `while_held` (the child still alive, the file open),
+// then SIGKILLs it. False, with the child's status, when the child ended without holding.
+using Hold = std::function<void()>;
+::testing::AssertionResult kill_where_held(const std::function<void(const Hold& hold)>& write,
+                                           const std::function<void()>& while_held = {}) {
+  int to_parent[2];
+  if (::pipe(to_parent) != 0) return ::testing::AssertionFailure() << "pipe failed";
+  const pid_t child = ::fork();
+  if (child < 0) return ::testing::AssertionFailure() << "fork failed";
+  if (child == 0) {
+    ::close(to_parent[0]);
+    const int fd = to_parent[1];
+    try {
+      write([fd] {
+        const char held = 1;
+        if (::write(fd, &held, 1) != 1) ::_exit(3);
+        for (;;) ::pause();  // until the SIGKILL
+      });
+    } catch (...) {
+      ::_exit(2);
+    }
+    ::_exit(4);  // returned without holding
+  }
+  ::close(to_parent[1]);
+  char byte = 0;
+  const bool held = ::read(to_parent[0], &byte, 1) == 1;
+  ::close(to_parent[0]);
+  if (held && while_held) while_held();
+  ::kill(child, SIGKILL);
+  int status = 0;
+  if (::waitpid(child, &status, 0) != child) return ::testing::AssertionFailure() << "waitpid";
+  if (!held)
+    return ::testing::AssertionFailure() << "the writer ended early (status " << status << ")";
+  if (!(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL))
+    return ::testing::AssertionFailure() << "the writer was not killed (status " << status << ")";
+  return ::testing::AssertionSuccess();
+}
+
 // A child process writes snapshots; while it is inside append for snapshot `stop_at` (its data
-// written, its commit not yet flushed) it tells the parent and waits, and the parent SIGKILLs it.
-// Every snapshot before `stop_at` must read back, and the half-written one must not appear.
+// written, its commit not yet flushed) the parent SIGKILLs it. Every snapshot before `stop_at`
+// must read back, and the half-written one must not appear.
 TEST_F(FisherLogTest, SigkillInsideAppendKeepsEveryCompletedSnapshot) {
   for (std::int64_t stop_at : {0, 1, 3, 4, 9}) {  // reopen_every = 4: also right after a reopen
     SCOPED_TRACE(stop_at);
     const std::string p = path("killed_" + std::to_string(stop_at) + ".h5");
-    int to_parent[2];
-    ASSERT_EQ(::pipe(to_parent), 0);
-    const pid_t child = ::fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-      ::close(to_parent[0]);
-      try {
-        FisherLogWriterOptions options;
-        options.reopen_every = 4;
-        options.before_commit = [&](std::int64_t index) {
-          if (index != stop_at) return;
-          const char stopped = 1;
-          if (::write(to_parent[1], &stopped, 1) != 1) ::_exit(3);
-          for (;;) ::pause();  // until the SIGKILL
-        };
-        FisherLogWriter w(p, test_header(), options);
-        for (std::int64_t i = 0;; ++i) w.append(make_snapshot(net_, i, 128));
-      } catch (...) {
-        ::_exit(2);
-      }
-    }
-    ::close(to_parent[1]);
-    char byte = 0;
-    const bool stopped = ::read(to_parent[0], &byte, 1) == 1;
-    ::close(to_parent[0]);
-    ASSERT_EQ(::kill(child, SIGKILL), 0);
-    int status = 0;
-    ASSERT_EQ(::waitpid(child, &status, 0), child);
-    ASSERT_TRUE(stopped) << "the writer ended early (status " << status << ")";
-    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+    ASSERT_TRUE(kill_where_held([&](const Hold& hold) {
+      FisherLogWriterOptions options;
+      options.reopen_every = 4;
+      options.before_commit = [&](std::int64_t index) {
+        if (index == stop_at) hold();
+      };
+      FisherLogWriter w(p, test_header(), options);
+      for (std::int64_t i = 0;; ++i) w.append(make_snapshot(net_, i, 128));
+    }));
     const FisherLogReader r(p);
     ASSERT_EQ(r.count(), stop_at);
     for (std::int64_t i = 0; i < r.count(); ++i) {
@@ -227,35 +246,17 @@ TEST_F(FisherLogTest, SigkillInsideAppendKeepsEveryCompletedSnapshot) {
 TEST_F(FisherLogTest, SigkillBetweenAppendsKeepsEverySnapshot) {
   const std::int64_t written = 6;
   const std::string p = path("idle.h5");
-  int to_parent[2];
-  ASSERT_EQ(::pipe(to_parent), 0);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::close(to_parent[0]);
-    try {
-      FisherLogWriter w(p, test_header());
-      for (std::int64_t i = 0; i < written; ++i) w.append(make_snapshot(net_, i));
-      const char done = 1;
-      if (::write(to_parent[1], &done, 1) != 1) ::_exit(3);
-      for (;;) ::pause();
-    } catch (...) {
-      ::_exit(2);
-    }
-  }
-  ::close(to_parent[1]);
-  char byte = 0;
-  const bool done = ::read(to_parent[0], &byte, 1) == 1;
-  ::close(to_parent[0]);
-  if (done) {  // the writer is alive with the file open: a reader may follow it
-    const FisherLogReader live(p);
-    EXPECT_EQ(live.count(), written);
-    expect_same_snapshot(live.read(written - 1), make_snapshot(net_, written - 1));
-  }
-  ASSERT_EQ(::kill(child, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(child, &status, 0), child);
-  ASSERT_TRUE(done) << "the writer ended early (status " << status << ")";
+  ASSERT_TRUE(kill_where_held(
+      [&](const Hold& hold) {
+        FisherLogWriter w(p, test_header());
+        for (std::int64_t i = 0; i < written; ++i) w.append(make_snapshot(net_, i));
+        hold();
+      },
+      [&] {  // the writer is alive with the file open: a reader may follow it
+        const FisherLogReader live(p);
+        EXPECT_EQ(live.count(), written);
+        expect_same_snapshot(live.read(written - 1), make_snapshot(net_, written - 1));
+      }));
   const FisherLogReader r(p);
   ASSERT_EQ(r.count(), written);
   for (std::int64_t i = 0; i < written; ++i)
