@@ -78,8 +78,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CHOLMOD REQUIRED)
 
 # Dependencies flow one way: solvers <- fisher <- agent (with envs) <- bench, analysis <- sweep;
-# random (the portable draws, header-only) <- fisher, envs.
-foreach(dir solvers random fisher envs agent bench analysis sweep)
+# random (the portable draws, header-only) <- fisher, envs; cli (the tools' option checks,
+# header-only) <- the command-line tools only.
+foreach(dir cli solvers random fisher envs agent bench analysis sweep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

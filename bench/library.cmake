@@ -32,5 +32,5 @@ target_link_libraries(fisherkit_bench
 if(EXISTS ${PROJECT_SOURCE_DIR}/agent/CMakeLists.txt AND EXISTS ${PROJECT_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_executable(bench_inversion ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_inversion.cpp)
   target_link_libraries(bench_inversion PRIVATE fisherkit::bench fisherkit::agent
-                        fisherkit::analysis CLI11::CLI11)
+                        fisherkit::analysis fisherkit::cli CLI11::CLI11)
 endif()

@@ -16,7 +16,7 @@ function(fisherkit_add_test)
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(dir solvers random fisher envs agent bench analysis sweep)
+foreach(dir cli solvers random fisher envs agent bench analysis sweep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

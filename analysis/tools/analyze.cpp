@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fisherkit/analysis/analysis.hpp"
+#include "fisherkit/cli/checks.hpp"
 
 namespace fa = fisherkit::analysis;
 
@@ -39,7 +40,7 @@ int main(int argc, char** argv) {
   inversion->add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
   inversion->add_option("--window", window, "moving-average window in updates")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(fisherkit::cli::integer_at_least(1));
 
   auto* runs = app.add_subcommand(
       "runs", "Best 100-episode averages, training curves and box plots of ngdqn train runs");
@@ -54,7 +55,7 @@ int main(int argc, char** argv) {
   runs->add_option("--gnuplot", gnuplot, "gnuplot executable")->capture_default_str();
   runs->add_option("--window", window, "scoring and moving-average window in episodes (Gym: 100)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(fisherkit::cli::integer_at_least(1));
   bool runs_paper = false;
   runs->add_flag("--paper-reference", runs_paper,
                  "set the paper's Figure 2 scores (ngdqn.md §7) beside the groups it ran: a "

@@ -25,6 +25,7 @@
 #include <fisherkit/bench/replay.hpp>
 #include <fisherkit/bench/run_json.hpp>
 #include <fisherkit/bench/study_files.hpp>
+#include <fisherkit/cli/checks.hpp>
 #include <fisherkit/fisher/fisher_log.hpp>
 #include <fisherkit/fisher/gemm_backend.hpp>
 #include <fisherkit/solvers/blas.hpp>
@@ -95,21 +96,6 @@ const StudyDefaults& study_defaults(std::string_view env) {
     if (d.env == env) return d;
   throw std::invalid_argument("no inversion study defaults for the environment '" +
                               std::string(env) + "'");
-}
-
-/// A CLI11 check from a settings table's range, so the option and the setting agree.
-CLI::Validator in_range(const solvers::Interval& range) {
-  return CLI::Validator(
-      [range](std::string& text) -> std::string {
-        try {
-          std::size_t used = 0;
-          const double v = std::stod(text, &used);
-          if (used == text.size() && range.contains(v)) return "";
-        } catch (const std::exception&) {
-        }
-        return "must be a number " + range.describe() + ", not '" + text + "'";
-      },
-      range.describe());
 }
 
 /// A CLI11 check that the text is a name `parse` accepts (it throws std::invalid_argument
@@ -399,7 +385,7 @@ int main(int argc, char** argv) {
       app.add_option("--episodes", cli.episodes,
                      "Training episodes (default per environment; episodes and --every: " +
                          defaults_text + ")")
-          ->check(CLI::PositiveNumber);
+          ->check(cli::integer_at_least(1));
   std::string envs;
   for (const std::string& e : agent::preset_envs()) envs += (envs.empty() ? "" : ", ") + e;
   auto* env = app.add_option("--env", cli.env, "Environment (default CartPole-v0): " + envs);
@@ -439,36 +425,36 @@ int main(int argc, char** argv) {
   app.add_option("--every", cli.every,
                  "Compare (and log) every K-th update (default per environment, see --episodes; "
                  "replay: 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::integer_at_least(1));
   const bench::RunSettings budget_defaults;
   app.add_option("--cross-check-max-params", cli.cross_check_max_params,
                  "Cross-check the reference step with the p x p eigendecomposition of F up to this "
                  "many parameters (default " +
                      std::to_string(budget_defaults.cross_check_max_params) + "; 0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::integer_at_least(0));
   app.add_option("--dense-every-above", cli.dense_every_update_max_params,
                  "Above this many parameters, exact methods on a p x p matrix run on every "
                  "--dense-every-th compared update only (default " +
                      std::to_string(budget_defaults.dense_every_update_max_params) + ")")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::integer_at_least(0));
   app.add_option(
          "--dense-every", cli.dense_every,
          "See --dense-every-above (default " + std::to_string(budget_defaults.dense_every) + ")")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::integer_at_least(1));
   app.add_option("--dense-max-params", cli.dense_max_params,
                  "Above this many parameters, exact methods on a p x p matrix are skipped "
                  "(default " +
                      std::to_string(budget_defaults.dense_max_params) + ")")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::integer_at_least(0));
   app.add_option("--memory-budget-gib", cli.memory_budget_gib,
                  "Memory the p x p matrices of one method may take; a method over it is skipped "
                  "(default 0: half of physical memory)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::non_negative_number());
   app.add_flag("!--no-figures", cli.figures, "Write the tables but skip gnuplot");
   app.add_option("--threads", cli.threads,
                  "For every method, live and compared (recorded in run.json): " +
                      std::string(solvers::BlasSettings::threads_doc))
-      ->check(in_range(solvers::BlasSettings::threads_range));
+      ->check(cli::in_range(solvers::BlasSettings::threads_range));
   // A replay's regime and init are the logged run's (run.json beside the log).
   for (auto* o : {episodes, env, stepper, regime, init}) replay->excludes(o);
 

@@ -8,6 +8,7 @@
 // to stderr. x is written only when a solution was found; existing files are never truncated on
 // failure.
 
+#include "fisherkit/cli/checks.hpp"
 #include "fisherkit/solvers/blas.hpp"
 #include "fisherkit/solvers/matrix_market.hpp"
 #include "fisherkit/solvers/method_registry.hpp"
@@ -40,21 +41,6 @@ struct Arguments {
   std::optional<double> maxxnorm, acondlim, trancond;
   std::optional<int> threads;
 };
-
-// A CLI11 check from a settings table's range, so the option and the setting agree.
-CLI::Validator in_range(const fs::Interval& range) {
-  return CLI::Validator(
-      [range](std::string& text) -> std::string {
-        try {
-          std::size_t used = 0;
-          const double v = std::stod(text, &used);
-          if (used == text.size() && range.contains(v)) return "";
-        } catch (const std::exception&) {
-        }
-        return "must be a number " + range.describe() + ", not '" + text + "'";
-      },
-      range.describe());
-}
 
 // What each input file gives a method, in the flag a user would add.
 std::string flag_for(fs::Input i) {
@@ -125,25 +111,25 @@ int main(int argc, char** argv) {
   app.add_option("--rtol", args.rtol,
                  "relative tolerance of the Krylov solvers (minres-qlp, cg, *-jacobi)")
       ->default_val(1e-10)
-      ->check(CLI::PositiveNumber);
+      ->check(fisherkit::cli::positive_number());
   app.add_option("--maxit", args.maxit,
                  "iteration cap of the Krylov solvers (default 4n minres-qlp, 2n cg)")
-      ->check(CLI::PositiveNumber);
+      ->check(fisherkit::cli::integer_at_least(1));
   app.add_option("--maxxnorm", args.maxxnorm,
                  "minres-qlp(-jacobi): stop when the estimate of ||x|| exceeds this (default: the "
                  "solver's)")
-      ->check(CLI::PositiveNumber);
+      ->check(fisherkit::cli::positive_number());
   app.add_option("--acondlim", args.acondlim,
                  "minres-qlp(-jacobi): stop when the condition estimate exceeds this (default: the "
                  "solver's)")
-      ->check(CLI::PositiveNumber);
+      ->check(fisherkit::cli::positive_number());
   app.add_option(
          "--trancond", args.trancond,
          "minres-qlp(-jacobi): switch from MINRES to QLP steps past this condition estimate")
-      ->check(CLI::PositiveNumber);
+      ->check(fisherkit::cli::positive_number());
   app.add_option("--x0", args.x0, "warm start for the Krylov solvers (Matrix Market n x 1)");
   app.add_option("--threads", args.threads, std::string(fs::BlasSettings::threads_doc))
-      ->check(in_range(fs::BlasSettings::threads_range));
+      ->check(fisherkit::cli::in_range(fs::BlasSettings::threads_range));
   app.add_option("--out", args.out, "where to write x (Matrix Market n x 1 array, %.17g)")
       ->required();
   app.add_option("--summary", args.summary, "where to write a JSON summary");

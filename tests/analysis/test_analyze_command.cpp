@@ -41,6 +41,9 @@ TEST(AnalyzeCommand, UsageErrorsExitWithTwo) {
   const auto no_out = analyze("runs " + dir.path().string());
   EXPECT_EQ(no_out.exit_code, 2);
   EXPECT_THAT(no_out.err, HasSubstr("--out"));
+  const auto no_window = analyze("runs " + dir.path().string() + " --out x --window 0");
+  EXPECT_EQ(no_window.exit_code, 2);
+  EXPECT_THAT(no_window.err, HasSubstr("--window: must be an integer >= 1, not '0'"));
   EXPECT_EQ(analyze("--help").exit_code, 0);
 }
 

@@ -314,4 +314,28 @@ INSTANTIATE_TEST_SUITE_P(Cli, BadOptions,
                                            "--replay JUNK --episodes 3", "--frobnicate",
                                            "extra-argument"));
 
+// A refused number names the option, the rule and the text given.
+struct NumericOption {
+  const char* args;
+  const char* message;
+};
+class NumericOptions : public ::testing::TestWithParam<NumericOption> {};
+
+TEST_P(NumericOptions, StateTheRuleAndTheTextGiven) {
+  const ToolRun r = run(GetParam().args);
+  EXPECT_EQ(r.exit_code, 2) << GetParam().args;
+  EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, NumericOptions,
+    ::testing::Values(NumericOption{"--episodes 0", "--episodes: must be an integer >= 1, not '0'"},
+                      NumericOption{"--every 1.5", "--every: must be an integer >= 1, not '1.5'"},
+                      NumericOption{"--dense-every-above -1",
+                                    "--dense-every-above: must be an integer >= 0, not '-1'"},
+                      NumericOption{
+                          "--memory-budget-gib lots",
+                          "--memory-budget-gib: must be a finite number >= 0, not 'lots'"},
+                      NumericOption{"--threads 0", "--threads: must be a number"}));
+
 }  // namespace
