@@ -163,8 +163,20 @@ double bare_operator_seconds(const Problem& pr, int count, fs::Vector& y) {
   return thread_cpu_seconds() - t0;
 }
 
-void per_iteration_counters(benchmark::State& state, double seconds, double op_seconds,
-                            int iterations) {
+// Runs `solve_once` (which returns its iteration count) in the benchmark loop and reports its CPU
+// time per iteration beside that of the bare operator product over as many applications.
+template <class SolveOnce>
+void time_per_iteration(benchmark::State& state, Problem& pr, SolveOnce solve_once) {
+  double seconds = 0, op_seconds = 0;
+  int iterations = 0;
+  fs::Vector y(pr.data.g.size());
+  for (auto _ : state) {
+    const double t0 = thread_cpu_seconds();
+    const int done = solve_once();
+    seconds += thread_cpu_seconds() - t0;
+    iterations += done;
+    op_seconds += bare_operator_seconds(pr, done, y);
+  }
   state.counters["iterations"] = iterations;
   state.counters["cpu_seconds_per_iteration"] = seconds / iterations;
   state.counters["operator_cpu_seconds"] = op_seconds / iterations;
@@ -190,18 +202,11 @@ void BM_MinresQlpPerIteration(benchmark::State& state) {
   opt.trancond = state.range(1) ? 1.0 : 1e300;  // 1: QLP iterations, 0: MINRES iterations
   fs::MinresQlpWorkspace ws;
   fs::SolveResult r;
-  double seconds = 0, op_seconds = 0;
-  int iterations = 0;
-  fs::Vector y(pr.data.g.size());
-  for (auto _ : state) {
-    const double t0 = thread_cpu_seconds();
+  time_per_iteration(state, pr, [&] {
     fs::minres_qlp(*pr.op, pr.data.g, opt, ws, r);
-    seconds += thread_cpu_seconds() - t0;
-    iterations += r.stats.iterations;
-    op_seconds += bare_operator_seconds(pr, r.stats.iterations, y);
-  }
+    return r.stats.iterations;
+  });
   if (r.status != fs::Status::max_iterations) state.SkipWithError(r.message.c_str());
-  per_iteration_counters(state, seconds, op_seconds, iterations);
 }
 
 void BM_CgPerIteration(benchmark::State& state) {
@@ -213,18 +218,11 @@ void BM_CgPerIteration(benchmark::State& state) {
   opt.verify_at_exit = false;
   fs::CgWorkspace ws;
   fs::SolveResult r;
-  double seconds = 0, op_seconds = 0;
-  int iterations = 0;
-  fs::Vector y(pr.data.g.size());
-  for (auto _ : state) {
-    const double t0 = thread_cpu_seconds();
+  time_per_iteration(state, pr, [&] {
     fs::cg(*pr.op, pr.data.g, opt, ws, r);
-    seconds += thread_cpu_seconds() - t0;
-    iterations += r.stats.iterations;
-    op_seconds += bare_operator_seconds(pr, r.stats.iterations, y);
-  }
+    return r.stats.iterations;
+  });
   if (r.status != fs::Status::max_iterations) state.SkipWithError(r.message.c_str());
-  per_iteration_counters(state, seconds, op_seconds, iterations);
 }
 
 template <class Solver>
@@ -236,18 +234,11 @@ void eigen_per_iteration(benchmark::State& state) {
   solver.setMaxIterations(kFixedIterations);
   solver.compute(a);
   fs::Vector x(pr.data.g.size());
-  double seconds = 0, op_seconds = 0;
-  int iterations = 0;
-  fs::Vector y(pr.data.g.size());
-  for (auto _ : state) {
-    const double t0 = thread_cpu_seconds();
+  time_per_iteration(state, pr, [&] {
     x = solver.solve(pr.data.g);
-    seconds += thread_cpu_seconds() - t0;
-    iterations += static_cast<int>(solver.iterations());
-    op_seconds += bare_operator_seconds(pr, static_cast<int>(solver.iterations()), y);
     benchmark::DoNotOptimize(x.data());
-  }
-  per_iteration_counters(state, seconds, op_seconds, iterations);
+    return static_cast<int>(solver.iterations());
+  });
 }
 
 void BM_EigenMinresPerIteration(benchmark::State& state) {
