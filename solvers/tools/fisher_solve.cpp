@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
     if (result.ok()) {
       Vector ax(b.size());
       system->apply(result.x, ax);
-      residual = (b - ax - args.damping * result.x).norm();
+      residual = (b - ax - args.damping * result.x).stableNorm();
     }
   } catch (const std::invalid_argument& e) {
     return bad_input(e.what());
@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
   }
   // Bad input (NaN or Inf in A or b) leaves an existing summary as it was, like x.
   if (!args.summary.empty() && code != 2) {
-    const double bnorm = b.norm();
+    const double bnorm = b.stableNorm();
     auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
     nlohmann::json summary = {
         {"solver", args.solver},
@@ -253,7 +253,7 @@ int main(int argc, char** argv) {
         {"residual_norm", number(residual)},
         {"relative_residual", number(bnorm > 0 ? residual / bnorm : residual)},
         {"solver_residual_estimate", number(result.stats.rnorm)},
-        {"xnorm", number(code == 0 ? result.x.norm() : NAN)},
+        {"xnorm", number(code == 0 ? result.x.stableNorm() : NAN)},
         {"anorm_estimate", number(result.stats.anorm)},
         {"acond_estimate", number(result.stats.acond)},
         {"seconds", result.stats.seconds},

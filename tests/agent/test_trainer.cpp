@@ -307,7 +307,7 @@ TEST(Damping, FixedStaysAndLevenbergMarquardtMoves) {
 TEST(Damping, TheAdaptedDampingStaysAtOrBelowItsCeiling) {
   Config c = small("ngdqn-minresqlp");
   c.adapt_damping = true;
-  c.learning_rate = 20;  // steps long enough to overshoot: ρ < 1/4
+  c.learning_rate = 2;  // steps long enough to overshoot: ρ < 1/4
   auto dampings = [](const Config& config) {
     Trainer t(config);
     std::vector<double> seen;

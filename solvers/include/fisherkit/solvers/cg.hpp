@@ -8,7 +8,8 @@
 // Status::breakdown, NaN/Inf in b, x0 or an operator / preconditioner output with
 // Status::non_finite. Warm start: x0 is used as the first iterate; if ‖b − (A + dI) x0‖ ≤ rtol ‖b‖,
 // x0 is returned after 0 iterations (without x0 that is x = 0, for rtol ≥ 1, with its own message).
-// b = 0 returns x = 0 after 0 iterations (Status::zero_rhs).
+// b = 0 returns x = 0 after 0 iterations (Status::zero_rhs). A b of extreme magnitude (‖b‖ beyond
+// 2^±256) is solved as b 2^k, exactly, so that rᵀr neither overflows nor underflows.
 // With `verify_at_exit` (default) ‖b − (A + dI) x‖ is recomputed directly at the end (one operator
 // application) into stats.true_residual_norm; the status is decided by the recurred residual.
 
@@ -65,6 +66,11 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
   detail::KrylovSolve solve(result);
   const Index n = op.size();
   detail::check_krylov_arguments("cg", n, b.size(), opt.x0, opt.damping, opt.rtol, opt.maxit);
+  // ρ = rᵀr over- or underflows for ‖b‖ beyond about 1e±77 within a solve: solve for b 2^k.
+  if (const int k = detail::rescale_exponent(b); k != 0)
+    return detail::solve_rescaled(b, k, opt, result, [&](ConstVectorRef bs, const CgOptions& o) {
+      cg(op, bs, o, ws, result);
+    });
   const double d = opt.damping;
   const int maxit = opt.maxit.value_or(static_cast<int>(std::min<Index>(2 * n, 1 << 30)));
   const bool precond = static_cast<bool>(opt.preconditioner);
@@ -85,9 +91,10 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
   // ---- r0 = b − (A + dI) x0 (x0 = 0 without a warm start) and the test before iterating ---------
   double rr = 0;
   if (warm) {
-    rr = detail::warm_start_residual(op, b, opt.x0, d, x, ws.q, ws.r, solve);
-    if (!std::isfinite(rr))
+    const double r0norm = detail::warm_start_residual(op, b, opt.x0, d, x, ws.q, ws.r, solve);
+    if (!std::isfinite(r0norm))
       return solve.finish(Status::non_finite, detail::kOperatorNotFiniteAtStart);
+    rr = r0norm * r0norm;
   } else {
     x.setZero();
     ws.r = b;
@@ -101,10 +108,9 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
 
   double rho = rr;
   if (precond) {
-    const std::optional<double> q =
-        detail::precondition_start(opt.preconditioner, ws.r, ws.z, solve);
-    if (!q) return;
-    rho = *q;
+    const auto start = detail::precondition_start(opt.preconditioner, ws.r, ws.z, solve);
+    if (!start) return;
+    rho = start->q;
     ws.p = ws.z;
   } else {
     ws.p = ws.r;
@@ -208,7 +214,7 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
     const double tr = detail::exit_residual(op, b, x, d, ws.q, solve);
     if (!std::isfinite(tr))
       return solve.finish(Status::non_finite, detail::kOperatorNotFiniteAtExit);
-    st.true_residual_norm = std::sqrt(tr);
+    st.true_residual_norm = tr;
   }
   solve.finish(status, text);
 }

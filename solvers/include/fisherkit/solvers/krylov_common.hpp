@@ -175,7 +175,7 @@ inline std::optional<double> begin_solve(ConstVectorRef b, const Vector& x0, boo
     solve.finish(Status::non_finite, "warm start x0 is not finite");
     return std::nullopt;
   }
-  const double bnorm = b.norm();
+  const double bnorm = norm_of(b);
   if (bnorm == 0) {
     x.setZero();
     if (record_history) hist.push_back(0.0);
@@ -201,13 +201,14 @@ inline double shifted_residual(ConstVectorRef b, const Vector& ax, const Vector&
 }
 
 /// The warm start: x = x0 and r0 = b − (A + dI) x0 into r (one application, A x0 into `ax`).
-/// Returns ‖r0‖²; when it is not finite the caller ends the solve (kOperatorNotFiniteAtStart).
+/// Returns ‖r0‖ (see norm_from_sum_of_squares); when it is not finite the caller ends the solve
+/// (kOperatorNotFiniteAtStart).
 template <LinearOperator Op>
 double warm_start_residual(const Op& op, ConstVectorRef b, const Vector& x0, double d, Vector& x,
                            Vector& ax, Vector& r, KrylovSolve& solve) {
   x = x0;
   solve.apply(op, x, ax);
-  return shifted_residual(b, ax, x, d, r);
+  return norm_from_sum_of_squares(shifted_residual(b, ax, x, d, r), r);
 }
 
 /// The test before the first iteration: when ‖r0‖ ≤ rtol ‖b‖ the solve ends with x as it is (x0,
@@ -223,33 +224,81 @@ inline bool start_meets_rtol(double r0norm, double rtol, double bnorm, bool warm
   return true;
 }
 
+/// rᵀM⁻¹r at the start, as summed (CG's ρ₀) and as a norm √(rᵀM⁻¹r) that is right also where
+/// the sum over- or underflows (MINRES-QLP's β₁).
+struct PreconditionedStart {
+  double q;
+  double norm;
+};
+
 /// The preconditioner's first application: z = M⁻¹ r and rᵀz. Ends the solve when rᵀz is not
-/// finite (non_finite) or not positive (breakdown: M is not positive definite); returns rᵀz, or
+/// finite (non_finite) or not positive (breakdown: M is not positive definite); returns it, or
 /// nothing when the solve has ended.
-inline std::optional<double> precondition_start(const Preconditioner& minv, const Vector& r,
-                                                Vector& z, KrylovSolve& solve) {
+inline std::optional<PreconditionedStart> precondition_start(const Preconditioner& minv,
+                                                             const Vector& r, Vector& z,
+                                                             KrylovSolve& solve) {
   minv(r, z);
-  const double q = r.dot(z);
-  if (!std::isfinite(q)) {
+  if (!z.allFinite()) {
     solve.finish(Status::non_finite, "preconditioner output is not finite at iteration 0");
     return std::nullopt;
   }
-  if (q <= 0) {
+  const double q = r.dot(z);
+  const double norm = exact_sum_of_squares(q) ? std::sqrt(q) : sqrt_dot_scaled(r, z);
+  if (!(norm > 0)) {  // NaN: rᵀM⁻¹r < 0
     solve.finish(Status::breakdown,
                  "the preconditioner is not positive definite (r'M^-1 r <= 0 at iteration 0)");
     return std::nullopt;
   }
-  return q;
+  return PreconditionedStart{q, norm};
+}
+
+/// The power of two k that brings ‖b‖ to about 1 when ‖b‖ lies outside [2^-256, 2^256], where
+/// recurrences on rᵀr (CG's) would over- or underflow within a solve; 0 otherwise, and for a b
+/// that is zero or not finite (begin_solve reports those).
+inline int rescale_exponent(ConstVectorRef b) {
+  if (b.size() == 0 || !b.allFinite()) return 0;
+  const double bnorm = norm_of(b);
+  if (bnorm == 0) return 0;
+  int e = 0;
+  std::frexp(bnorm, &e);  // bnorm = f 2^e, f in [0.5, 1)
+  return (e < -256 || e > 256) ? -e : 0;
+}
+
+/// Solves with b 2^k and x0 2^k through `run(b_scaled, options_scaled)` and scales x, the
+/// residual norms, ‖x‖ and the history back by 2^-k. Scaling by a power of two is exact, so the
+/// iterates are those of the unscaled solve had its sums of squares not over- or underflowed.
+/// The callback sees the unscaled iterate (a copy: this path is for extreme inputs only).
+template <class Options, class Run>
+void solve_rescaled(ConstVectorRef b, int k, const Options& opt, SolveResult& result, Run run) {
+  const double up = std::ldexp(1.0, k), down = std::ldexp(1.0, -k);
+  const Vector scaled_b = b * up;
+  Options o = opt;
+  if (o.x0.size() != 0) o.x0 *= up;
+  if (opt.callback) {
+    o.callback = [&opt, down](const IterationInfo& info) {
+      const Vector x = info.x * down;
+      return opt.callback(IterationInfo{info.iteration, info.rnorm * down, info.xnorm * down,
+                                        info.anorm, info.acond, x});
+    };
+  }
+  run(scaled_b, o);
+  result.x *= down;
+  SolveStats& st = result.stats;
+  st.rnorm *= down;
+  st.arnorm *= down;
+  st.xnorm *= down;
+  if (st.true_residual_norm > 0) st.true_residual_norm *= down;
+  for (double& r : st.residual_history) r *= down;
 }
 
 /// The direct residual at exit: r = b − (A + dI) x into r (one application; r receives A x
-/// first). Returns ‖r‖²; when it is not finite the caller ends the solve
-/// (kOperatorNotFiniteAtExit).
+/// first). Returns ‖r‖ (see norm_from_sum_of_squares); when it is not finite the caller ends the
+/// solve (kOperatorNotFiniteAtExit).
 template <LinearOperator Op>
 double exit_residual(const Op& op, ConstVectorRef b, const Vector& x, double d, Vector& r,
                      KrylovSolve& solve) {
   solve.apply(op, x, r);
-  return shifted_residual(b, r, x, d, r);
+  return norm_from_sum_of_squares(shifted_residual(b, r, x, d, r), r);
 }
 
 }  // namespace detail

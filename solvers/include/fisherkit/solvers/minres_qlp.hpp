@@ -223,17 +223,24 @@ QlpStop lanczos_step(const Op& op, double d, const Preconditioner& minv, MinresQ
   });
   ws.r1.swap(ws.r2);  // r1 ← r2, r2 ← y, y ← free
   ws.r2.swap(ws.y);
-  double bsq = yy;
+  // β from a sum of squares overflows for ‖A‖ beyond about 1e154 and underflows to a false
+  // β = 0 (b "an eigenvector") below about 1e-154: both fall back to a scaled norm.
+  const double rnorm2 = norm_from_sum_of_squares(yy, ws.r2);
+  if (!std::isfinite(rnorm2)) return QlpStop::operator_non_finite;
   if (minv) {
     minv(ws.r2, ws.z);
-    bsq = ws.r2.dot(ws.z);
-    if (!std::isfinite(bsq))
-      return std::isfinite(yy) ? QlpStop::preconditioner_non_finite : QlpStop::operator_non_finite;
-    if (bsq < 0) return QlpStop::preconditioner_indefinite;
-  } else if (!std::isfinite(bsq)) {
-    return QlpStop::operator_non_finite;
+    const double bsq = ws.r2.dot(ws.z);
+    if (exact_sum_of_squares(bsq)) {
+      s.betan = std::sqrt(bsq);
+    } else {
+      if (!ws.z.allFinite()) return QlpStop::preconditioner_non_finite;
+      const double beta = sqrt_dot_scaled(ws.r2, ws.z);
+      if (std::isnan(beta)) return QlpStop::preconditioner_indefinite;
+      s.betan = beta;
+    }
+  } else {
+    s.betan = rnorm2;
   }
-  s.betan = std::sqrt(bsq);
   return QlpStop::running;
 }
 
@@ -252,7 +259,7 @@ inline QlpStop first_step_eigenvector(const MinresQlpWorkspace& ws, Vector& x, Q
     s.rnorm = 0;
   }
   s.anorm = std::abs(s.alfa);
-  s.xnorm = x.norm();
+  s.xnorm = detail::norm_of(x);
   return flag;
 }
 
@@ -633,10 +640,9 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
 
   // ---- the right-hand side of the iterated system: b, or b − (A + dI) x0 with a warm start ------
   if (warm) {
-    const double rr = detail::warm_start_residual(op, b, opt.x0, d, x, ws.y, ws.r2, solve);
-    if (!std::isfinite(rr))
+    const double r0norm = detail::warm_start_residual(op, b, opt.x0, d, x, ws.y, ws.r2, solve);
+    if (!std::isfinite(r0norm))
       return solve.finish(Status::non_finite, detail::kOperatorNotFiniteAtStart);
-    const double r0norm = std::sqrt(rr);
     st.rnorm = st.true_residual_norm = r0norm;
     if (opt.record_history) hist.push_back(r0norm);
     if (detail::start_meets_rtol(r0norm, rtol, bnorm, true, result, solve)) return;
@@ -647,14 +653,17 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
 
   double beta1 = 0, rhs_norm = 0;
   if (precond) {
-    const std::optional<double> q =
-        detail::precondition_start(opt.preconditioner, ws.r2, ws.z, solve);
-    if (!q) return;
-    beta1 = std::sqrt(*q);
+    const auto start = detail::precondition_start(opt.preconditioner, ws.r2, ws.z, solve);
+    if (!start) return;
+    beta1 = start->norm;
     rhs_norm = beta1;
     if (warm) {  // ‖b‖ in the same M⁻¹-norm as the residuals, for relres
       opt.preconditioner(b, ws.y);
-      rhs_norm = std::sqrt(std::max(0.0, b.dot(ws.y)));
+      const double q = b.dot(ws.y);
+      rhs_norm = detail::exact_sum_of_squares(q) || !ws.y.allFinite()
+                     ? std::sqrt(std::max(0.0, q))
+                     : detail::sqrt_dot_scaled(ConstVectorRef(b), ConstVectorRef(ws.y));
+      if (std::isnan(rhs_norm)) rhs_norm = 0;
     }
   } else {
     beta1 = warm ? st.rnorm : bnorm;
@@ -731,7 +740,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
   st.arnorm = s.arnorml;
   st.anorm = s.anorm;
   st.acond = s.acond;
-  st.xnorm = failed_input ? x.norm() : s.xnorm;
+  st.xnorm = failed_input ? detail::norm_of(x) : s.xnorm;
 
   if (failed_input) {
     if (flag == QlpStop::preconditioner_indefinite) {
@@ -751,19 +760,21 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
   if (opt.verify_at_exit) {
     Vector& r = ws.y;
     Vector& ar = ws.r1;
-    const double rr = detail::exit_residual(op, b, x, d, r, solve);
+    const double rn = detail::exit_residual(op, b, x, d, r, solve);
     solve.apply(op, r, ar);
     const double* rp = r.data();
-    const double* arp = ar.data();
+    double* arp = ar.data();
     const double aa = detail::fused_sum(n, [&](Index i) {
       const double t = arp[i] + d * rp[i];
+      arp[i] = t;
       return t * t;
     });
-    if (!std::isfinite(rr) || !std::isfinite(aa))
+    const double arn = detail::norm_from_sum_of_squares(aa, ar);
+    if (!std::isfinite(rn) || !std::isfinite(arn))
       return solve.finish(Status::non_finite, detail::kOperatorNotFiniteAtExit);
-    st.true_residual_norm = std::sqrt(rr);
-    st.arnorm = std::sqrt(aa);
-    st.xnorm = x.norm();
+    st.true_residual_norm = rn;
+    st.arnorm = arn;
+    st.xnorm = detail::norm_of(x);
     relres_true = st.true_residual_norm / (s.anorm * st.xnorm + bnorm);
     relares_true = st.true_residual_norm > 0 && s.anorm > 0
                        ? st.arnorm / (s.anorm * st.true_residual_norm)
@@ -773,7 +784,7 @@ void minres_qlp(const Op& op, ConstVectorRef b, const MinresQlpOptions& opt, Min
     // ≤ rtol is not, when r is small because b is almost in the range).
     ls_eps_true = st.arnorm <= s.gamma_floor * s.anorm * (s.anorm * st.xnorm + bnorm);
   } else {
-    st.xnorm = x.norm();
+    st.xnorm = detail::norm_of(x);
   }
 
   auto [status, text] = detail::qlp_status(flag, opt.verify_at_exit);
