@@ -53,51 +53,56 @@ std::string scaling_name(const ::testing::TestParamInfo<Scaling>& info) {
 
 class KrylovScaling : public ::testing::TestWithParam<Scaling> {};
 
-// With a Jacobi preconditioner from the scaled matrix's diagonal when asked.
-template <class Options>
-void set_up(Options& o, const Matrix& a, bool preconditioned, Vector& inverse_diagonal) {
-  o.rtol = 1e-12;
-  if (!preconditioned) return;
-  inverse_diagonal = a.diagonal().cwiseInverse();
-  o.preconditioner = [&inverse_diagonal](ConstVectorRef r, VectorRef z) {
-    z = inverse_diagonal.cwiseProduct(r);
-  };
-}
+// The parameter's scaled system, its exact solution, and a Jacobi preconditioner from the scaled
+// matrix's diagonal when asked. Norms are stableNorm: at these scales norm() over- or underflows.
+struct ScaledCase {
+  Matrix a;
+  Vector b, x, inverse_diagonal;
+
+  explicit ScaledCase(const Scaling& c) {
+    const System s = make_system();
+    a = c.a_scale * s.a;
+    b = c.b_scale * s.b;
+    x = (c.b_scale / c.a_scale) * s.x;
+    inverse_diagonal = a.diagonal().cwiseInverse();
+  }
+
+  template <class Options>
+  Options options(bool preconditioned) const {
+    Options o;
+    o.rtol = 1e-12;
+    if (preconditioned)
+      o.preconditioner = [this](ConstVectorRef r, VectorRef z) {
+        z = inverse_diagonal.cwiseProduct(r);
+      };
+    return o;
+  }
+
+  void expect_solution(const SolveResult& r) const {
+    EXPECT_GT(r.stats.iterations, 1);
+    EXPECT_LE((r.x - x).stableNorm(), 1e-10 * x.stableNorm());
+    EXPECT_NEAR(r.stats.xnorm / x.stableNorm(), 1.0, 1e-8);
+    EXPECT_LE(r.stats.true_residual_norm, 1e-10 * b.stableNorm());
+  }
+};
 
 TEST_P(KrylovScaling, MinresQlpSolvesTheScaledSystemAsTheUnscaledOne) {
-  const System s = make_system();
-  const Scaling& c = GetParam();
-  const Matrix a = c.a_scale * s.a;
-  const Vector b = c.b_scale * s.b;
-  const Vector x = (c.b_scale / c.a_scale) * s.x;
-  Vector minv;
-  MinresQlpOptions o;
-  set_up(o, a, c.preconditioned, minv);
-  const SolveResult r = minres_qlp(make_operator(a), b, o);
+  const ScaledCase t(GetParam());
+  const SolveResult r =
+      minres_qlp(make_operator(t.a), t.b, t.options<MinresQlpOptions>(GetParam().preconditioned));
   ASSERT_TRUE(r.ok()) << r.message;
-  EXPECT_GT(r.stats.iterations, 1);
-  EXPECT_NEAR(r.stats.xnorm / x.stableNorm(), 1.0, 1e-8);
-  EXPECT_LE((r.x - x).norm(), 1e-10 * x.norm());
-  EXPECT_LE(r.stats.true_residual_norm, 1e-10 * b.stableNorm());
+  t.expect_solution(r);
 }
 
 TEST_P(KrylovScaling, CgSolvesTheScaledSystemAsTheUnscaledOne) {
-  const System s = make_system();
-  const Scaling& c = GetParam();
-  const Matrix a = c.a_scale * s.a;
-  const Vector b = c.b_scale * s.b;
-  const Vector x = (c.b_scale / c.a_scale) * s.x;
-  Vector minv;
-  CgOptions o;
-  set_up(o, a, c.preconditioned, minv);
+  const ScaledCase t(GetParam());
+  auto o = t.options<CgOptions>(GetParam().preconditioned);
   o.record_history = true;
-  const SolveResult r = cg(make_operator(a), b, o);
+  const SolveResult r = cg(make_operator(t.a), t.b, o);
   ASSERT_EQ(r.status, Status::solved_rtol) << r.message;
-  EXPECT_GT(r.stats.iterations, 1);
-  EXPECT_LE((r.x - x).norm(), 1e-10 * x.norm());
-  EXPECT_LE(r.stats.true_residual_norm, 1e-10 * b.stableNorm());
+  t.expect_solution(r);
   ASSERT_FALSE(r.stats.residual_history.empty());
-  EXPECT_DOUBLE_EQ(r.stats.residual_history.front(), b.stableNorm());  // reported at b's own scale
+  EXPECT_DOUBLE_EQ(r.stats.residual_history.front(), t.b.stableNorm());  // at b's own scale
 }
 
 INSTANTIATE_TEST_SUITE_P(Scales, KrylovScaling,
@@ -129,7 +134,7 @@ TEST(KrylovScaling, ACallbackSeesTheUnscaledIterate) {
   ASSERT_EQ(r.status, Status::solved_rtol) << r.message;
   ASSERT_FALSE(xnorms.empty());
   for (double ratio : xnorms) EXPECT_NEAR(ratio, 1.0, 1e-12);
-  EXPECT_LE((r.x - 1e-200 * s.x).norm(), 1e-10 * 1e-200 * s.x.norm());
+  EXPECT_LE((r.x - 1e-200 * s.x).stableNorm(), 1e-10 * 1e-200 * s.x.stableNorm());
 }
 
 }  // namespace

@@ -171,7 +171,7 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
       stopped = true;
     }
     if (opt.callback) {
-      const IterationInfo info{k, rnorm, x.norm(), 0.0, 0.0, x};
+      const IterationInfo info{k, rnorm, detail::norm_of(x), 0.0, 0.0, x};
       if (opt.callback(info) && !stopped) {
         status = detail::status_of(KrylovStop::user);
         text = detail::message_of(KrylovStop::user, k, msg);
@@ -209,7 +209,7 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
   // ---- statistics and the direct residual at exit -----------------------------------------------
   st.iterations = k;
   st.rnorm = rnorm;
-  st.xnorm = x.norm();
+  st.xnorm = detail::norm_of(x);
   if (opt.verify_at_exit && status != Status::non_finite) {
     const double tr = detail::exit_residual(op, b, x, d, ws.q, solve);
     if (!std::isfinite(tr))

@@ -218,7 +218,7 @@ inline bool start_meets_rtol(double r0norm, double rtol, double bnorm, bool warm
                              SolveResult& result, KrylovSolve& solve) {
   if (!(r0norm <= rtol * bnorm)) return false;
   result.stats.true_residual_norm = r0norm;
-  result.stats.xnorm = result.x.norm();
+  result.stats.xnorm = norm_of(result.x);
   solve.finish(r0norm == 0 ? Status::solved_eps : Status::solved_rtol,
                warm ? kWarmStartSatisfies : kZeroSatisfies);
   return true;
