@@ -17,12 +17,15 @@ do for [format in "png svg"] {
   set offsets 0, 0, graph 0.04, graph 0.04
   set title "LunarLander-v2"
   set key below
-  set xtics ("dqn-target" 1)
-  set xrange [0.4:1.6]
+  set xtics ("ngdqn-cg" 1, "dqn-target" 2)
+  set xrange [0.4:2.6]
   plot \
-    'best100_boxplot.dat' index 0 using (1):2 with boxplot lc rgb "#d62728" notitle, \
-    'best100_boxplot.dat' index 0 using (1+0.15):2 with points pt 6 ps 1.2 lc rgb "#40d62728" notitle, \
-    'best100_paper.dat' index 0 using (1-0.33):1:2:3 with yerrorbars pt 13 ps 1.6 lw 1.5 lc rgb "black" title "paper (median and spread, ngdqn.md §7)"
+    'best100_boxplot.dat' index 0 using (1):2 with boxplot lc rgb "#ff7f0e" notitle, \
+    'best100_boxplot.dat' index 1 using (2):2 with boxplot lc rgb "#d62728" notitle, \
+    'best100_boxplot.dat' index 0 using (1+0.15):2 with points pt 6 ps 1.2 lc rgb "#40ff7f0e" notitle, \
+    'best100_boxplot.dat' index 1 using (2+0.15):2 with points pt 6 ps 1.2 lc rgb "#40d62728" notitle, \
+    'best100_paper.dat' index 0 using (1-0.33):1:2:3 with yerrorbars pt 13 ps 1.6 lw 1.5 lc rgb "black" title "paper (median and spread, ngdqn.md §7)", \
+    'best100_paper.dat' index 1 using (2-0.33):1:2:3 with yerrorbars pt 13 ps 1.6 lw 1.5 lc rgb "black" notitle
   set xrange [*:*]
   unset multiplot
   set output
