@@ -66,11 +66,6 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
   detail::KrylovSolve solve(result);
   const Index n = op.size();
   detail::check_krylov_arguments("cg", n, b.size(), opt.x0, opt.damping, opt.rtol, opt.maxit);
-  // ρ = rᵀr over- or underflows for ‖b‖ beyond about 1e±77 within a solve: solve for b 2^k.
-  if (const int k = detail::rescale_exponent(b); k != 0)
-    return detail::solve_rescaled(b, k, opt, result, [&](ConstVectorRef bs, const CgOptions& o) {
-      cg(op, bs, o, ws, result);
-    });
   const double d = opt.damping;
   const int maxit = opt.maxit.value_or(static_cast<int>(std::min<Index>(2 * n, 1 << 30)));
   const bool precond = static_cast<bool>(opt.preconditioner);
@@ -81,6 +76,11 @@ void cg(const Op& op, ConstVectorRef b, const CgOptions& opt, CgWorkspace& ws,
       detail::begin_solve(b, opt.x0, opt.record_history, maxit, 200, result, solve);
   if (!b_norm) return;
   const double bnorm = *b_norm;
+  // ρ = rᵀr over- or underflows for ‖b‖ beyond about 1e±77 within a solve: solve for b 2^k.
+  if (const int k = detail::rescale_exponent(bnorm); k != 0)
+    return detail::solve_rescaled(b, k, opt, result, [&](ConstVectorRef bs, const CgOptions& o) {
+      cg(op, bs, o, ws, result);
+    });
   Vector& x = result.x;
   SolveStats& st = result.stats;
   std::vector<double>& hist = st.residual_history;

@@ -252,13 +252,10 @@ inline std::optional<PreconditionedStart> precondition_start(const Preconditione
   return PreconditionedStart{q, norm};
 }
 
-/// The power of two k that brings ‖b‖ to about 1 when ‖b‖ lies outside [2^-256, 2^256], where
-/// recurrences on rᵀr (CG's) would over- or underflow within a solve; 0 otherwise, and for a b
-/// that is zero or not finite (begin_solve reports those).
-inline int rescale_exponent(ConstVectorRef b) {
-  if (b.size() == 0 || !b.allFinite()) return 0;
-  const double bnorm = norm_of(b);
-  if (bnorm == 0) return 0;
+/// The power of two k that brings ‖b‖ (finite, > 0: begin_solve's) to about 1 when it lies
+/// outside [2^-256, 2^256], where recurrences on rᵀr (CG's) would over- or underflow within a
+/// solve; 0 otherwise.
+inline int rescale_exponent(double bnorm) {
   int e = 0;
   std::frexp(bnorm, &e);  // bnorm = f 2^e, f in [0.5, 1)
   return (e < -256 || e > 256) ? -e : 0;

@@ -45,7 +45,6 @@ inline bool exact_sum_of_squares(double sum) {
 template <class V>
 inline double norm_from_sum_of_squares(double sum_of_squares, const V& v) {
   if (exact_sum_of_squares(sum_of_squares)) return std::sqrt(sum_of_squares);
-  if (sum_of_squares == 0 && v.isZero(0)) return 0;
   return v.stableNorm();
 }
 
@@ -54,7 +53,7 @@ inline double norm_from_sum_of_squares(double sum_of_squares, const V& v) {
 template <class V>
 inline double norm_of(const V& v) {
   const double n = v.norm();
-  if (exact_sum_of_squares(n * n) || (n == 0 && v.isZero(0))) return n;
+  if (exact_sum_of_squares(n * n)) return n;
   return v.stableNorm();
 }
 
