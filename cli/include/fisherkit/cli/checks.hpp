@@ -43,26 +43,30 @@ CLI::Validator in_range(const Range& range) {
       range.describe());
 }
 
+namespace detail {
+
+/// A finite number that `accept` takes, else "must be a finite number RULE, not 'TEXT'".
+template <class Accept>
+CLI::Validator finite_number(Accept accept, const std::string& rule) {
+  return CLI::Validator(
+      [accept, rule](std::string& text) -> std::string {
+        double v = 0;
+        if (parse_number(text, v) && std::isfinite(v) && accept(v)) return "";
+        return "must be a finite number " + rule + ", not '" + text + "'";
+      },
+      rule);
+}
+
+}  // namespace detail
+
 /// A finite number > 0.
 inline CLI::Validator positive_number() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double v = 0;
-        if (detail::parse_number(text, v) && std::isfinite(v) && v > 0) return "";
-        return "must be a finite number > 0, not '" + text + "'";
-      },
-      "> 0");
+  return detail::finite_number([](double v) { return v > 0; }, "> 0");
 }
 
 /// A finite number >= 0.
 inline CLI::Validator non_negative_number() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double v = 0;
-        if (detail::parse_number(text, v) && std::isfinite(v) && v >= 0) return "";
-        return "must be a finite number >= 0, not '" + text + "'";
-      },
-      ">= 0");
+  return detail::finite_number([](double v) { return v >= 0; }, ">= 0");
 }
 
 /// An integer in [min, max] written in decimal digits (an optional leading '-'): "1.5", "1e3"
