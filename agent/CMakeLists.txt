@@ -15,4 +15,4 @@ target_link_libraries(fisherkit_agent PUBLIC fisherkit::fisher fisherkit::solver
                                       PRIVATE fisherkit::random)
 
 add_executable(ngdqn ${CMAKE_CURRENT_SOURCE_DIR}/tools/ngdqn.cpp)
-target_link_libraries(ngdqn PRIVATE fisherkit::agent CLI11::CLI11)
+target_link_libraries(ngdqn PRIVATE fisherkit::agent fisherkit::cli CLI11::CLI11)

@@ -18,5 +18,5 @@ target_link_libraries(fisherkit_sweep PUBLIC fisherkit::agent fisherkit::analysi
 # The runs are `ngdqn train` processes and the Slurm aggregation runs `analyze`: both are found
 # beside the sweep executable, so building sweep builds them.
 add_executable(sweep ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep.cpp)
-target_link_libraries(sweep PRIVATE fisherkit::sweep CLI11::CLI11)
+target_link_libraries(sweep PRIVATE fisherkit::sweep fisherkit::cli CLI11::CLI11)
 add_dependencies(sweep ngdqn analyze)

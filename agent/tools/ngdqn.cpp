@@ -17,6 +17,7 @@
 #include "fisherkit/agent/progress.hpp"
 #include "fisherkit/agent/run_summary.hpp"
 #include "fisherkit/agent/trainer.hpp"
+#include "fisherkit/cli/checks.hpp"
 #include "fisherkit/fisher/build_json.hpp"
 #include "fisherkit/fisher/gemm_backend.hpp"
 #include "fisherkit/solvers/field_table_json.hpp"
@@ -25,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -34,6 +36,7 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+namespace cli = fisherkit::cli;
 using namespace fisherkit::agent;
 
 namespace {
@@ -316,21 +319,28 @@ int main(int argc, char** argv) {
   train->add_option("--preset", preset, "ngdqn-minresqlp, ngdqn-cg, dqn, dqn-target");
   train->add_option("--env", env, "CartPole-v0, CartPole-v1, Acrobot-v1, LunarLander-v2");
   auto* episodes_opt =
-      train->add_option("--episodes", episodes_value, "episodes to run (default: the preset's)");
-  auto* seed_opt = train->add_option("--seed", seed_value, "run seed (default 0)");
+      train->add_option("--episodes", episodes_value, "episodes to run (default: the preset's)")
+          ->check(cli::integer_at_least(1, INT64_MAX));
+  auto* seed_opt =
+      train->add_option("--seed", seed_value, "run seed (default 0)")->check(cli::seed_integer());
   train->add_option("--out", out, "run folder (created)");
   train->add_option("--set", overrides, "override a config field: key=value (repeatable)");
   train->add_option("--log-fisher", run.log_fisher, "record Fisher snapshots to this HDF5 file");
-  train->add_option("--log-every", run.log_every, "log every K-th update (default 1)");
-  train->add_option("--log-episodes", run.log_episodes,
-                    "log only the first E episodes (default all)");
-  train->add_option("--checkpoint-every", run.checkpoint_every,
-                    "save DIR/checkpoint.bin every N episodes (default 0: never)");
+  train->add_option("--log-every", run.log_every, "log every K-th update (default 1)")
+      ->check(cli::integer_at_least(1, INT64_MAX));
+  train
+      ->add_option("--log-episodes", run.log_episodes,
+                   "log only the first E episodes (default all)")
+      ->check(cli::integer_at_least(1, INT64_MAX));
+  train
+      ->add_option("--checkpoint-every", run.checkpoint_every,
+                   "save DIR/checkpoint.bin every N episodes (default 0: never)")
+      ->check(cli::integer_at_least(0, INT64_MAX));
   std::string time_budget;
   train->add_option("--time-budget", time_budget,
                     "stop at the first episode end after this much training time, counted across "
-                    "resumes: 21600, 90s, 360m, 6h (default: none; with --resume: the recorded "
-                    "one, or this new one)");
+                    "resumes: 21600, 90s, 360m, 6h (0 or default: none; with --resume: the "
+                    "recorded one, or this new one)");
   train->add_option("--resume", resume, "continue the run in this folder from its last checkpoint");
   train->add_option("--progress", progress, "auto, bar, plain or none (default auto)");
   train->add_flag("--force", force, "write into a folder that already holds a run");
@@ -343,8 +353,9 @@ int main(int argc, char** argv) {
   std::uint64_t show_seed_value = 0;
   show->add_option("--preset", show_preset);
   show->add_option("--env", show_env);
-  auto* show_episodes_opt = show->add_option("--episodes", show_episodes_value);
-  auto* show_seed_opt = show->add_option("--seed", show_seed_value);
+  auto* show_episodes_opt = show->add_option("--episodes", show_episodes_value)
+                                ->check(cli::integer_at_least(1, INT64_MAX));
+  auto* show_seed_opt = show->add_option("--seed", show_seed_value)->check(cli::seed_integer());
   show->add_option("--set", show_overrides);
   bool show_fields = false;
   show->add_flag("--fields", show_fields,
@@ -356,8 +367,8 @@ int main(int argc, char** argv) {
   int time_episodes = 30;
   std::uint64_t time_seed = 1;
   timer->add_option("--env", time_env);
-  timer->add_option("--episodes", time_episodes);
-  timer->add_option("--seed", time_seed);
+  timer->add_option("--episodes", time_episodes)->check(cli::integer_at_least(1));
+  timer->add_option("--seed", time_seed)->check(cli::seed_integer());
 
   try {
     app.parse(argc, argv);
@@ -395,7 +406,6 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (timer->parsed()) {
-      if (time_episodes < 1) throw BadInput("--episodes must be >= 1");
       return time_updates(time_env, time_episodes, time_seed);
     }
 

@@ -224,8 +224,10 @@ bench::RunSettings settings_of(const agent::Config& c, const Cli& cli, const fis
   return s;
 }
 
+// Each returns the number of updates compared; with none, `why_none` says why in a way that
+// points at the option to change.
 std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::path& out,
-                      bench::RunSettings& settings, bench::StudyPlan& plan) {
+                      bench::RunSettings& settings, bench::StudyPlan& plan, std::string& why_none) {
   agent::Trainer trainer(config);
   settings = settings_of(config, cli, trainer.network());
   const bench::StudyOptions options = bench::study_options(settings);
@@ -268,6 +270,19 @@ std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::pat
   trainer.run();
   progress.finish(last_status);
   log.close();
+  if (files.rows_written() == 0) {
+    why_none = trainer.updates() == 0
+                   ? std::to_string(trainer.episodes_done()) +
+                         (trainer.episodes_done() == 1 ? " episode made " : " episodes made ") +
+                         std::to_string(trainer.total_steps()) +
+                         " steps and the agent made no update: it starts once its replay memory "
+                         "holds batch_size = " +
+                         std::to_string(config.batch_size) + " transitions; give more --episodes"
+                   : "the agent's " + std::to_string(trainer.updates()) +
+                         " updates include no multiple of --every " +
+                         std::to_string(settings.every) +
+                         "; give more --episodes or a smaller --every";
+  }
   return files.rows_written();
 }
 
@@ -292,7 +307,7 @@ std::optional<bench::RunSettings> sibling_run_settings(const fs::path& log) {
 }
 
 std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings& settings,
-                        bench::StudyPlan& plan) {
+                        bench::StudyPlan& plan, std::string& why_none) {
   std::optional<fisher::FisherLogReader> reader;
   try {
     reader.emplace(cli.replay);
@@ -361,6 +376,7 @@ std::int64_t run_replay(const Cli& cli, const fs::path& out, bench::RunSettings&
                                  progress.update(done, last_status);
                                });
   progress.finish(last_status);
+  if (compared == 0) why_none = "the log holds no snapshot";
   return compared;
 }
 
@@ -417,7 +433,8 @@ int main(int argc, char** argv) {
                  "Iteration cap of the Krylov solvers (default 50; --regime paper: 4; a list)")
       ->check(list_of("maxit"));
   app.add_option("--seed", cli.seed,
-                 "Seed of the run and the estimators' start vectors (default 0)");
+                 "Seed of the run and the estimators' start vectors (default 0)")
+      ->check(cli::seed_integer());
   app.add_option("--out", cli.out, "Output folder (default results/inversion)");
   auto* replay = app.add_option("--replay", cli.replay,
                                 "Run the comparison on a Fisher log instead of training")
@@ -476,6 +493,7 @@ int main(int argc, char** argv) {
   bench::RunSettings settings;
   bench::StudyPlan plan;
   std::int64_t updates = 0;
+  std::string why_none;
   try {
     try {
       (void)fisher::gemm_backend();  // a bad FISHERKIT_GEMM is bad input, before any file
@@ -505,8 +523,8 @@ int main(int argc, char** argv) {
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec) throw UsageError("--out " + out.string() + ": " + ec.message());
-    updates =
-        config ? run_live(*config, cli, out, settings, plan) : run_replay(cli, out, settings, plan);
+    updates = config ? run_live(*config, cli, out, settings, plan, why_none)
+                     : run_replay(cli, out, settings, plan, why_none);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "bench_inversion: %s\n", e.what());
     return 2;
@@ -518,6 +536,13 @@ int main(int argc, char** argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   try {
     bench::write_json_atomically(out / "run.json", bench::run_json(settings, plan, updates, wall));
+    if (updates == 0) {
+      std::fprintf(stderr,
+                   "bench_inversion: no update was compared, so there is nothing to summarise: "
+                   "%s (the empty tables and run.json are in %s)\n",
+                   why_none.c_str(), out.c_str());
+      return 1;
+    }
     analysis::InversionOptions ao;
     ao.figures = cli.figures;
     const analysis::InversionReport report = analysis::summarize_inversion(out, ao);

@@ -12,6 +12,7 @@
 // options, or a run folder holding another configuration), reported before anything is written;
 // 128 + N when stopped by signal N (rerun the same command to continue).
 
+#include "fisherkit/cli/checks.hpp"
 #include "fisherkit/sweep/local.hpp"
 #include "fisherkit/sweep/plan.hpp"
 #include "fisherkit/sweep/process.hpp"
@@ -32,6 +33,7 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+namespace cli = fisherkit::cli;
 using namespace fisherkit::sweep;
 
 namespace {
@@ -171,7 +173,8 @@ int main(int argc, char** argv) {
   bool no_analysis = false, no_figures = false;
   run_cmd->add_option("SPEC", spec_file, "the spec (JSON)")->required();
   run_cmd->add_option("--out", out, "the sweep folder (created)")->required();
-  run_cmd->add_option("--jobs", jobs, "runs at a time (default 1)");
+  run_cmd->add_option("--jobs", jobs, "runs at a time (default 1)")
+      ->check(cli::integer_at_least(1));
   run_cmd->add_option("--match", match, "only the runs whose folder name matches (ECMAScript)");
   run_cmd->add_flag("--no-analysis", no_analysis, "do not write DIR/analysis/ at the end");
   run_cmd->add_flag("--no-figures", no_figures, "the analysis without figures (no gnuplot)");
@@ -185,10 +188,13 @@ int main(int argc, char** argv) {
   submit_cmd->add_option("--partition", slurm.partition, "sbatch --partition");
   submit_cmd->add_option("--time", slurm.time, "sbatch --time of each task (and the aggregation)");
   submit_cmd->add_option("--mem", slurm.mem, "sbatch --mem of each task");
-  submit_cmd->add_option("--cpus-per-task", slurm.cpus_per_task,
-                         "sbatch --cpus-per-task (default 1)");
-  submit_cmd->add_option("--max-parallel", slurm.max_parallel,
-                         "at most K tasks at once (--array=...%K)");
+  submit_cmd
+      ->add_option("--cpus-per-task", slurm.cpus_per_task, "sbatch --cpus-per-task (default 1)")
+      ->check(cli::integer_at_least(1));
+  submit_cmd
+      ->add_option("--max-parallel", slurm.max_parallel,
+                   "at most K tasks at once (--array=...%K; default 0: no limit)")
+      ->check(cli::integer_at_least(0));
   submit_cmd->add_option("--sbatch-arg", slurm.sbatch_args,
                          "an extra #SBATCH line of both jobs, e.g. --sbatch-arg=--account=A "
                          "(repeatable)");
@@ -202,7 +208,8 @@ int main(int argc, char** argv) {
   std::size_t lines = 5;
   status_cmd->add_option("DIR", status_dir, "the sweep folder")->required();
   status_cmd->add_flag("--json", status_json_out, "as JSON");
-  status_cmd->add_option("--lines", lines, "log lines shown per failed run (default 5)");
+  status_cmd->add_option("--lines", lines, "log lines shown per failed run (default 5)")
+      ->check(cli::integer_at_least(0));
   status_cmd->add_flag("--all", all, "list every run of each state (default: 20)");
   status_cmd->add_flag("--no-slurm", no_slurm, "do not ask squeue about recorded submissions");
 
@@ -255,7 +262,6 @@ int main(int argc, char** argv) {
     const auto runs = selected(plan, match);
     refuse_conflicts(dir, runs);
     if (run_cmd->parsed()) {
-      if (jobs < 1) throw BadInput("--jobs must be >= 1");
       ExecContext context{dir, ngdqn_path(), ""};
       fs::create_directories(dir);
       note_replaced_plan(dir, plan);
@@ -268,8 +274,6 @@ int main(int argc, char** argv) {
       return run_local(plan, runs, context, options, std::cerr);
     }
     // submit
-    if (slurm.cpus_per_task < 1) throw BadInput("--cpus-per-task must be >= 1");
-    if (slurm.max_parallel < 0) throw BadInput("--max-parallel must be >= 0");
     if (!dry_run) note_replaced_plan(dir, plan);
     const auto result = submit(plan, runs, dir, slurm, dry_run, std::cout);
     std::fprintf(stderr, "sweep: %s\n", result.message.c_str());

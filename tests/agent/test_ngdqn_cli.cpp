@@ -103,6 +103,20 @@ INSTANTIATE_TEST_SUITE_P(
         BadInputCase{"episodes",
                      {"train", "--preset", "ngdqn-cg", "--env", "CartPole-v0", "--episodes", "0"},
                      "episodes"},
+        BadInputCase{"episodes_fraction",
+                     {"train", "--preset", "dqn", "--env", "CartPole-v0", "--episodes", "1.5"},
+                     "--episodes: must be an integer >= 1, not '1.5'"},
+        // CLI11 alone would read -1 into the unsigned seed as 2^64 - 1 and train that run.
+        BadInputCase{"seed_negative",
+                     {"train", "--preset", "dqn", "--env", "CartPole-v0", "--seed", "-1"},
+                     "--seed: must be an integer in [0, 2^64), not '-1'"},
+        BadInputCase{"log_every",
+                     {"train", "--preset", "dqn", "--env", "CartPole-v0", "--log-every", "abc"},
+                     "--log-every: must be an integer >= 1, not 'abc'"},
+        BadInputCase{
+            "checkpoint_every",
+            {"train", "--preset", "dqn", "--env", "CartPole-v0", "--checkpoint-every", "-1"},
+            "--checkpoint-every: must be an integer >= 0, not '-1'"},
         BadInputCase{
             "flag", {"train", "--preset", "dqn", "--env", "CartPole-v0", "--colour"}, "colour"},
         BadInputCase{"budget_unit",

@@ -329,13 +329,29 @@ TEST_P(NumericOptions, StateTheRuleAndTheTextGiven) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cli, NumericOptions,
-    ::testing::Values(NumericOption{"--episodes 0", "--episodes: must be an integer >= 1, not '0'"},
-                      NumericOption{"--every 1.5", "--every: must be an integer >= 1, not '1.5'"},
-                      NumericOption{"--dense-every-above -1",
-                                    "--dense-every-above: must be an integer >= 0, not '-1'"},
-                      NumericOption{
-                          "--memory-budget-gib lots",
-                          "--memory-budget-gib: must be a finite number >= 0, not 'lots'"},
-                      NumericOption{"--threads 0", "--threads: must be a number"}));
+    ::testing::Values(
+        NumericOption{"--episodes 0", "--episodes: must be an integer >= 1, not '0'"},
+        NumericOption{"--every 1.5", "--every: must be an integer >= 1, not '1.5'"},
+        NumericOption{"--dense-every-above -1",
+                      "--dense-every-above: must be an integer >= 0, not '-1'"},
+        NumericOption{"--memory-budget-gib lots",
+                      "--memory-budget-gib: must be a finite number >= 0, not 'lots'"},
+        NumericOption{"--threads 0", "--threads: must be a number"},
+        NumericOption{"--seed -1", "--seed: must be an integer in [0, 2^64), not '-1'"}));
+
+// One CartPole episode is far fewer steps than the 128 transitions of the first update's batch:
+// the run ends with a message saying so (not a failed parse of an empty table), exit 1, and keeps
+// what it wrote.
+TEST(BenchInversionCli, ARunWithoutAnUpdateSaysWhyAndKeepsItsFiles) {
+  const ScratchFolder dir("bench_inversion_no_update");
+  const fs::path out = dir / "out";
+  const ToolRun r = run("--episodes 1 --no-figures --out " + out.string());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("no update was compared"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 episode made"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("batch_size = 128"), std::string::npos) << r.err;
+  EXPECT_EQ(read_json(out / "run.json").at("updates"), 0);
+  EXPECT_TRUE(fs::exists(out / "per_update.csv"));
+}
 
 }  // namespace

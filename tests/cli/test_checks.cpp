@@ -15,6 +15,7 @@ using fisherkit::cli::in_range;
 using fisherkit::cli::integer_at_least;
 using fisherkit::cli::non_negative_number;
 using fisherkit::cli::positive_number;
+using fisherkit::cli::seed_integer;
 using ::testing::HasSubstr;
 
 // What the check says of `text`: empty when it accepts it.
@@ -48,6 +49,14 @@ TEST(CliChecks, IntegerAtLeastRefusesFractionsExponentsAndTrailingText) {
             "must be an integer >= 1 and <= 2147483647, not '2147483648'");
   EXPECT_EQ(says(integer_at_least(0), "0"), "");
   EXPECT_EQ(says(integer_at_least(-2, 2), "-2"), "");
+}
+
+TEST(CliChecks, SeedIntegerTakesEveryUnsigned64BitValueAndNoNegative) {
+  for (const char* ok : {"0", "1", "18446744073709551615"}) EXPECT_EQ(says(seed_integer(), ok), "");
+  for (const char* bad : {"-1", "18446744073709551616", "1.5", "1e3", "+1", "", "seed"})
+    EXPECT_EQ(says(seed_integer(), bad),
+              std::string("must be an integer in [0, 2^64), not '") + bad + "'")
+        << bad;
 }
 
 TEST(CliChecks, InRangeStatesTheSettingsRange) {

@@ -117,6 +117,30 @@ TEST(SweepLocal, BadSpecsExit2NamingTheProblemAndWriteNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(SweepLocal, BadNumericOptionsExit2StatingTheRuleAndWriteNothing) {
+  ScratchFolder dir;
+  const auto out = dir / "sw";
+  const auto spec = write_spec(dir / "tiny.json", tiny_spec()).string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"run", spec, "--out", out.string(), "--jobs", "0"},
+       "--jobs: must be an integer >= 1, not '0'"},
+      {{"run", spec, "--out", out.string(), "--jobs", "two"},
+       "--jobs: must be an integer >= 1, not 'two'"},
+      {{"submit", spec, "--out", out.string(), "--dry-run", "--cpus-per-task", "0"},
+       "--cpus-per-task: must be an integer >= 1, not '0'"},
+      {{"submit", spec, "--out", out.string(), "--dry-run", "--max-parallel", "-1"},
+       "--max-parallel: must be an integer >= 0, not '-1'"},
+      // --lines is unsigned: CLI11 alone would read -1 as the largest size_t.
+      {{"status", out.string(), "--lines", "-1"}, "--lines: must be an integer >= 0, not '-1'"},
+  };
+  for (const auto& [args, message] : cases) {
+    const auto r = sweep(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << " " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(message)) << args[0];
+    EXPECT_FALSE(fs::exists(out)) << args[0] << " wrote " << out;
+  }
+}
+
 TEST(SweepLocal, RunsEveryRunSkipsFinishedOnesAndWritesTheAnalysis) {
   ScratchFolder dir;
   const auto spec = write_spec(dir / "tiny.json", tiny_spec());

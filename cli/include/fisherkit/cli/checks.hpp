@@ -9,6 +9,7 @@
 #include <climits>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -84,6 +85,20 @@ inline CLI::Validator integer_at_least(long long min, long long max = INT_MAX) {
         return rule + ", not '" + text + "'";
       },
       ">= " + std::to_string(min));
+}
+
+/// A seed: an integer in [0, 2^64) in decimal digits. CLI11 itself reads "-1" into a
+/// std::uint64_t as 2^64 - 1, a different run from the one asked for without a word.
+inline CLI::Validator seed_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [at, error] = std::from_chars(text.data(), end, v);
+        if (error == std::errc() && at == end && !text.empty()) return "";
+        return "must be an integer in [0, 2^64), not '" + text + "'";
+      },
+      "in [0, 2^64)");
 }
 
 }  // namespace fisherkit::cli
