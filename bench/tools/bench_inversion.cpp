@@ -270,19 +270,14 @@ std::int64_t run_live(const agent::Config& config, const Cli& cli, const fs::pat
   trainer.run();
   progress.finish(last_status);
   log.close();
-  if (files.rows_written() == 0) {
-    why_none = trainer.updates() == 0
-                   ? std::to_string(trainer.episodes_done()) +
-                         (trainer.episodes_done() == 1 ? " episode made " : " episodes made ") +
-                         std::to_string(trainer.total_steps()) +
-                         " steps and the agent made no update: it starts once its replay memory "
-                         "holds batch_size = " +
-                         std::to_string(config.batch_size) + " transitions; give more --episodes"
-                   : "the agent's " + std::to_string(trainer.updates()) +
-                         " updates include no multiple of --every " +
-                         std::to_string(settings.every) +
-                         "; give more --episodes or a smaller --every";
-  }
+  // Update 0 is compared whatever --every is, so no row means no update at all.
+  if (files.rows_written() == 0)
+    why_none = std::to_string(trainer.episodes_done()) +
+               (trainer.episodes_done() == 1 ? " episode made " : " episodes made ") +
+               std::to_string(trainer.total_steps()) +
+               " steps and the agent made no update: it starts once its replay memory holds "
+               "batch_size = " +
+               std::to_string(config.batch_size) + " transitions; give more --episodes";
   return files.rows_written();
 }
 

@@ -28,6 +28,15 @@ inline bool parse_number(const std::string& text, double& value) {
   }
 }
 
+/// The whole text as an integer of type T in decimal digits (from_chars: a leading '-' for signed
+/// T only, no '+', no spaces); false otherwise, or when it does not fit in T.
+template <class T>
+bool parse_integer(const std::string& text, T& value) {
+  const char* end = text.data() + text.size();
+  const auto [at, error] = std::from_chars(text.data(), end, value);
+  return error == std::errc() && at == end && !text.empty();
+}
+
 }  // namespace detail
 
 /// A number inside `range`: anything with `bool contains(double)` and `std::string describe()`
@@ -76,9 +85,7 @@ inline CLI::Validator integer_at_least(long long min, long long max = INT_MAX) {
   return CLI::Validator(
       [min, max](std::string& text) -> std::string {
         long long v = 0;
-        const char* end = text.data() + text.size();
-        const auto [at, error] = std::from_chars(text.data(), end, v);
-        const bool whole = error == std::errc() && at == end && !text.empty();
+        const bool whole = detail::parse_integer(text, v);
         if (whole && v >= min && v <= max) return "";
         std::string rule = "must be an integer >= " + std::to_string(min);
         if (whole && v > max) rule += " and <= " + std::to_string(max);
@@ -93,9 +100,7 @@ inline CLI::Validator seed_integer() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         std::uint64_t v = 0;
-        const char* end = text.data() + text.size();
-        const auto [at, error] = std::from_chars(text.data(), end, v);
-        if (error == std::errc() && at == end && !text.empty()) return "";
+        if (detail::parse_integer(text, v)) return "";
         return "must be an integer in [0, 2^64), not '" + text + "'";
       },
       "in [0, 2^64)");
